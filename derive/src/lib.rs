@@ -1,0 +1,1 @@
+//! versor-derive (to be written).

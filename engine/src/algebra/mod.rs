@@ -1,0 +1,1 @@
+//! Exact algebra: rationals, monomials, canonical polynomials, Gröbner bases.

@@ -1,0 +1,169 @@
+//! Spans and diagnostics shared by every stage.
+//!
+//! A [`Diagnostic`] carries byte spans into one source text; [`render`] turns a list of them into
+//! the familiar `file:line:column` report with the offending text underlined (codespan-reporting),
+//! so the CLI, the tests and the proc-macro all show the same words.
+
+use std::fmt;
+
+/// A byte range `start..end` into the source text of one derivation file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Span {
+    pub start: u32,
+    pub end: u32,
+}
+
+impl Span {
+    pub fn new(start: usize, end: usize) -> Span {
+        debug_assert!(start <= end);
+        Span { start: start as u32, end: end as u32 }
+    }
+
+    /// The smallest span covering both.
+    pub fn to(self, other: Span) -> Span {
+        Span { start: self.start.min(other.start), end: self.end.max(other.end) }
+    }
+
+    /// The same span moved right by `offset` bytes (used for text parsed out of a larger file).
+    pub fn shift(self, offset: u32) -> Span {
+        Span { start: self.start + offset, end: self.end + offset }
+    }
+
+    pub fn range(self) -> std::ops::Range<usize> {
+        self.start as usize..self.end as usize
+    }
+
+    /// 1-based line and column (in characters) of the start of the span.
+    pub fn line_col(self, source: &str) -> (usize, usize) {
+        let start = (self.start as usize).min(source.len());
+        let before = &source[..floor_char_boundary(source, start)];
+        let line = before.matches('\n').count() + 1;
+        let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        (line, col)
+    }
+}
+
+fn floor_char_boundary(s: &str, mut i: usize) -> usize {
+    while i > 0 && !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    Note,
+    Warning,
+    Error,
+}
+
+/// One message about the input, anchored at a span.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Diagnostic {
+    pub severity: Severity,
+    /// A short stable code, e.g. `syntax`, `type`, `name`, `limit`: lets tests and JSON readers
+    /// match on the kind of problem without parsing the message.
+    pub code: &'static str,
+    pub message: String,
+    pub span: Span,
+    /// What is wrong at `span`, in a few words (shown under the caret).
+    pub label: String,
+    /// Further places that explain the error.
+    pub secondary: Vec<(Span, String)>,
+    /// Hints and explanations, one sentence each.
+    pub notes: Vec<String>,
+}
+
+impl Diagnostic {
+    pub fn error(code: &'static str, span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Error,
+            code,
+            message: message.into(),
+            span,
+            label: String::new(),
+            secondary: Vec::new(),
+            notes: Vec::new(),
+        }
+    }
+
+    pub fn warning(code: &'static str, span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic { severity: Severity::Warning, ..Diagnostic::error(code, span, message) }
+    }
+
+    pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
+        self.label = label.into();
+        self
+    }
+
+    pub fn with_secondary(mut self, span: Span, label: impl Into<String>) -> Diagnostic {
+        self.secondary.push((span, label.into()));
+        self
+    }
+
+    pub fn with_note(mut self, note: impl Into<String>) -> Diagnostic {
+        self.notes.push(note.into());
+        self
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+
+    /// The same diagnostic with every span moved right by `offset` bytes.
+    pub fn shifted(mut self, offset: u32) -> Diagnostic {
+        self.span = self.span.shift(offset);
+        for (s, _) in &mut self.secondary {
+            *s = s.shift(offset);
+        }
+        self
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// Renders diagnostics as text: `error: message`, then `--> file:line:col`, the source line and a
+/// caret under the span, then the notes. No colour (the output goes to files and tests too).
+pub fn render(file_name: &str, source: &str, diagnostics: &[Diagnostic]) -> String {
+    use codespan_reporting::diagnostic::{Diagnostic as CsDiag, Label};
+    use codespan_reporting::files::SimpleFile;
+    use codespan_reporting::term::{self, Config};
+
+    let file = SimpleFile::new(file_name, source);
+    let config = Config::default();
+    let mut out = String::new();
+    for d in diagnostics {
+        let base = match d.severity {
+            Severity::Error => CsDiag::error(),
+            Severity::Warning => CsDiag::warning(),
+            Severity::Note => CsDiag::note(),
+        };
+        let clamp = |s: Span| {
+            let end = (s.end as usize).min(source.len());
+            let start = floor_char_boundary(source, (s.start as usize).min(end));
+            start..floor_char_boundary(source, end).max(start)
+        };
+        let mut labels = vec![Label::primary((), clamp(d.span)).with_message(d.label.clone())];
+        for (s, l) in &d.secondary {
+            labels.push(Label::secondary((), clamp(*s)).with_message(l.clone()));
+        }
+        let cs = base
+            .with_code(d.code)
+            .with_message(d.message.clone())
+            .with_labels(labels)
+            .with_notes(d.notes.clone());
+        let mut buf = String::new();
+        if term::emit_to_string(&mut buf, &config, &file, &cs).is_err() {
+            // Only reachable if a span is out of range; fall back to a plain line.
+            let (line, col) = d.span.line_col(source);
+            buf = format!("{:?}: {}\n  --> {file_name}:{line}:{col}\n", d.severity, d.message);
+        }
+        out.push_str(&buf);
+    }
+    out
+}

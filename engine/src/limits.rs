@@ -1,0 +1,101 @@
+//! Explicit bounds on everything that input could blow up.
+//!
+//! Every limit has a name; an input that hits one gets a diagnostic with code `limit` that names
+//! the limit, the value it reached and how to raise it (`versor verify --limit NAME=VALUE`, or the
+//! macro argument `limits(NAME = VALUE)`), never a panic, a stack overflow or an out-of-memory kill.
+
+/// Bounds applied while parsing and checking one derivation.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// Bytes of source text.
+    pub max_file_bytes: usize,
+    /// Nesting depth of brackets and operators in one expression (guards the recursive parser).
+    pub max_nesting: usize,
+    /// Digits in one number literal.
+    pub max_number_digits: usize,
+    /// Absolute value of an exponent as written (`e^n`).
+    pub max_exponent: u32,
+    /// Total degree of any polynomial the engine builds.
+    pub max_degree: u32,
+    /// Terms of any polynomial the engine builds (checked before a product is expanded).
+    pub max_terms: usize,
+    /// Reduction steps one Gröbner-basis computation may take.
+    pub max_groebner_steps: u64,
+    /// Hypotheses in force for one claim (subsets are searched to name the smallest set needed).
+    pub max_hypotheses: usize,
+    /// Readings of one claim with unbracketed `×` chains (each chain of n operands has
+    /// Catalan(n−1) groupings).
+    pub max_readings: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Limits {
+        Limits {
+            max_file_bytes: 1 << 20,
+            max_nesting: 128,
+            max_number_digits: 60,
+            max_exponent: 64,
+            max_degree: 128,
+            max_terms: 200_000,
+            max_groebner_steps: 200_000,
+            max_hypotheses: 16,
+            max_readings: 64,
+        }
+    }
+}
+
+impl Limits {
+    /// The names accepted by [`Limits::set`], with a one-line meaning each (for `--help` and docs).
+    pub const NAMES: &'static [(&'static str, &'static str)] = &[
+        ("max_file_bytes", "bytes of source text"),
+        ("max_nesting", "nesting depth of one expression"),
+        ("max_number_digits", "digits in one number literal"),
+        ("max_exponent", "absolute value of a written exponent"),
+        ("max_degree", "total degree of any polynomial built"),
+        ("max_terms", "terms of any polynomial built"),
+        ("max_groebner_steps", "reduction steps of one Gröbner-basis computation"),
+        ("max_hypotheses", "hypotheses in force for one claim"),
+        ("max_readings", "readings of a claim with unbracketed × chains"),
+    ];
+
+    /// Sets a limit by name; `Err` says which names exist or why the value is refused.
+    pub fn set(&mut self, name: &str, value: u64) -> Result<(), String> {
+        let too_big = || format!("{value} is too large for limit `{name}`");
+        match name {
+            "max_file_bytes" => self.max_file_bytes = usize::try_from(value).map_err(|_| too_big())?,
+            "max_nesting" => self.max_nesting = usize::try_from(value).map_err(|_| too_big())?,
+            "max_number_digits" => {
+                self.max_number_digits = usize::try_from(value).map_err(|_| too_big())?
+            }
+            "max_exponent" => self.max_exponent = u32::try_from(value).map_err(|_| too_big())?,
+            "max_degree" => {
+                // Exponents are stored in one byte per variable.
+                if value > 255 {
+                    return Err(format!("limit `max_degree` is at most 255, not {value}"));
+                }
+                self.max_degree = value as u32
+            }
+            "max_terms" => self.max_terms = usize::try_from(value).map_err(|_| too_big())?,
+            "max_groebner_steps" => self.max_groebner_steps = value,
+            "max_hypotheses" => {
+                if value > 30 {
+                    return Err(format!("limit `max_hypotheses` is at most 30, not {value}"));
+                }
+                self.max_hypotheses = value as usize
+            }
+            "max_readings" => self.max_readings = usize::try_from(value).map_err(|_| too_big())?,
+            _ => {
+                let names: Vec<&str> = Self::NAMES.iter().map(|(n, _)| *n).collect();
+                return Err(format!("unknown limit `{name}`; the limits are {}", names.join(", ")));
+            }
+        }
+        Ok(())
+    }
+
+    /// The hint appended to every limit diagnostic.
+    pub fn how_to_raise(name: &str) -> String {
+        format!(
+            "raise it with `versor verify --limit {name}=N`, or `limits({name} = N)` in the macro"
+        )
+    }
+}

@@ -1,0 +1,178 @@
+//! The syntax tree of a derivation file: what was written, with spans, before any name is
+//! resolved or any type is known.
+//!
+//! Parsing never fails as a whole (rust-analyzer's rule): [`super::parse`] returns a [`File`] and
+//! a list of diagnostics; a statement that could not be parsed is left out of `stmts` and its
+//! error is in the list, so one typo does not hide the verdicts of the other equations.
+//!
+//! ```text
+//! (A.12) let p = q ∘ x' = (q0 x'0 − 𝐪 • 𝐱', q0 𝐱' + x'0 𝐪 + 𝐪 × 𝐱')
+//! ^^^^^^ label   ^ pattern  ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^  chain of 2 expressions
+//! ```
+
+use crate::diag::{Diagnostic, Span};
+
+/// A whole derivation file.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct File {
+    pub stmts: Vec<Stmt>,
+}
+
+/// An equation label as printed, e.g. `A.38` for `(A.38)` (the parentheses are not kept).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Label {
+    pub text: String,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stmt {
+    pub label: Option<Label>,
+    pub kind: StmtKind,
+    /// From the label (or first token) to the end of the statement.
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum StmtKind {
+    /// `> free text`: prose kept for the rendered document (the `> ` is stripped).
+    Prose(String),
+    /// `symbols q0 q1 q2 q3`: real scalar indeterminates.
+    Symbols(Vec<Ident>),
+    /// `let PATTERN = e1 = e2 = …`: binds the pattern to `chain[0]`, and claims every further
+    /// link `chain[i] = chain[i+1]` (the chain has at least one expression).
+    Let { pattern: Pattern, chain: Vec<Expr> },
+    /// `let R such that lhs = R v`: defines the matrix `R` as the coefficients of `lhs`, which must
+    /// be linear in the components of `v`.
+    LetSuchThat { name: Ident, lhs: Expr, rhs: Expr },
+    /// `assume e1 = e2`: a hypothesis, named by the statement's label.
+    Assume { lhs: Expr, rhs: Expr },
+    /// `e1 = e2 = …` (at least two expressions): every link is a claim.
+    Claim(Vec<Expr>),
+    /// An equation whose printed form is defective:
+    ///
+    /// ```text
+    /// (A.21) printed x0(−𝐪) = 0
+    ///        reading x'0 (−𝐪) = 0
+    ///        erratum "x₀ is printed for x′₀"
+    /// ```
+    Erratum(Box<Erratum>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Erratum {
+    /// The printed form, exactly as written after `printed` up to the end of that line.
+    pub printed_text: String,
+    pub printed_span: Span,
+    /// The printed form parsed as a statement, when it parses at all.
+    pub printed: Option<Stmt>,
+    /// What parsing the printed form reported (spans are into the whole file). These are evidence
+    /// for the erratum, not errors of the file.
+    pub printed_diagnostics: Vec<Diagnostic>,
+    /// The corrected statement that is checked (never itself an erratum).
+    pub reading: Stmt,
+    /// One line saying what is wrong with the printed form.
+    pub reason: String,
+    pub reason_span: Span,
+}
+
+/// A name as written. `name` is canonical, so `q₀`, `q_0` and `q0` are the same name, and so are
+/// `x′₁`, `x'_1` and `x'1`, and `𝐪` and `**q**`:
+/// letters, then primes as `'`, then subscript digits as ASCII digits.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Ident {
+    pub name: String,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Pattern {
+    /// `p`
+    Name(Ident),
+    /// `(p0, 𝐩)`: a quaternion split into scalar and vector part.
+    Quat { scalar: Box<Pattern>, vector: Box<Pattern>, span: Span },
+    /// `<p1 p2 p3>`: a vector split into its components.
+    Vector { items: Vec<Pattern>, span: Span },
+}
+
+impl Pattern {
+    pub fn span(&self) -> Span {
+        match self {
+            Pattern::Name(id) => id.span,
+            Pattern::Quat { span, .. } | Pattern::Vector { span, .. } => *span,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    pub kind: ExprKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExprKind {
+    /// A number as written: digits with an optional fraction, `2`, `0.5` (exact, never a float).
+    Num(String),
+    /// A name: a symbol, a definition, a builtin constant (`i`, `j`, `k`, `I`).
+    Name(Ident),
+    /// `(e)`: kept so the printed form can be rendered as written.
+    Paren(Box<Expr>),
+    /// `−e` (also `-e`).
+    Neg(Box<Expr>),
+    Binary { op: BinOp, op_span: Span, lhs: Box<Expr>, rhs: Box<Expr> },
+    /// `a × b × c …` with no brackets: three or more operands of ×, whose grouping the text
+    /// does not say (× is not associative). `op_spans[i]` is the × between `items[i]` and
+    /// `items[i+1]`.
+    CrossChain { items: Vec<Expr>, op_spans: Vec<Span> },
+    /// `f(a, b)`: a call of a builtin function (`conj`, `vec`, `dot`, …).
+    Call { func: Ident, args: Vec<Expr> },
+    /// `(s, v)`: a quaternion from a scalar and a vector.
+    Tuple(Vec<Expr>),
+    /// `⟨a b c⟩` or `<a, b, c>`.
+    VecLit(Vec<Expr>),
+    /// `[a b c; d e f; g h i]`: rows of entries.
+    MatLit(Vec<Vec<Expr>>),
+    /// `e^n`, `e²`, `e⁻¹`, `e^-1`: an integer exponent as written.
+    Pow { base: Box<Expr>, exp: i64, exp_span: Span },
+    /// `eᵀ` or `e^T`.
+    Transpose(Box<Expr>),
+    /// `q̄` (combining overline or macron after a name or closing bracket).
+    Conj(Box<Expr>),
+    /// `|e|`: only meaningful raised to an even power (`|q|²`).
+    Abs(Box<Expr>),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BinOp {
+    Add,
+    Sub,
+    /// Juxtaposition: `2 q0`, `R 𝐱'`, `q1 i`.
+    Juxt,
+    /// `*`: the ASCII product (Hamilton product of quaternions, else like juxtaposition).
+    Star,
+    /// `∘`: the Hamilton product of two quaternions.
+    Compose,
+    /// `•`, `·`, `.`, `dot`.
+    Dot,
+    /// `×`, `cross` (two operands; longer unbracketed chains are [`ExprKind::CrossChain`]).
+    Cross,
+    /// `/`: division by a scalar.
+    Div,
+}
+
+impl BinOp {
+    /// The operator as printed in Unicode (juxtaposition prints as a thin space).
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinOp::Add => "+",
+            BinOp::Sub => "−",
+            BinOp::Juxt => " ",
+            BinOp::Star => "*",
+            BinOp::Compose => "∘",
+            BinOp::Dot => "•",
+            BinOp::Cross => "×",
+            BinOp::Div => "/",
+        }
+    }
+}

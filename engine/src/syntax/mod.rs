@@ -1,0 +1,7 @@
+//! Text → syntax tree: the lexer and the parser of the derivation language.
+
+pub mod ast;
+mod lexer;
+mod parser;
+
+pub use parser::parse;

@@ -1,0 +1,1 @@
+//! The verification suite lives in `tests/tests/`.
