@@ -1,1 +1,23 @@
-//! versor-derive (to be written).
+//! The proc-macro of versor. It is a thin shell: all the work — replaying the derivation,
+//! checking the claim, choosing the form, optimising and emitting — is
+//! [`versor_engine::kernel::expand`], a plain function the engine's tests call directly.
+//!
+//! Use it through the runtime crate, `versor::kernel`; see its documentation for the arguments.
+
+use proc_macro::TokenStream;
+
+/// Generates a kernel function from a verified claim of a derivation.
+///
+/// ```text
+/// #[versor::kernel(claim = "(A.38)", form = "unit")]
+/// pub fn rotation_unit<T: versor::Real>(q: [T; 4]) -> [[T; 3]; 3];
+/// ```
+///
+/// Arguments: `claim` (required), `derivation = "path"` (relative to the crate's Cargo.toml;
+/// default: the embedded Annex A), `form = "homogeneous" | "unit" | "normalised"`,
+/// `layout = "row-major" | "column-major"` for `[T; 9]` results, `real = path::Trait` for the
+/// constant-conversion trait of generic kernels, `limits(name = N, …)`.
+#[proc_macro_attribute]
+pub fn kernel(args: TokenStream, item: TokenStream) -> TokenStream {
+    versor_engine::kernel::expand(args.into(), item.into()).into()
+}

@@ -18,3 +18,42 @@ pub mod syntax;
 
 pub use diag::{Diagnostic, Severity, Span};
 pub use limits::Limits;
+pub mod check;
+pub mod lower;
+pub mod replay;
+pub mod report;
+pub mod sample;
+pub mod typed;
+pub mod value;
+
+pub use replay::{Replay, replay};
+
+/// The derivation of Annex A, as shipped: the default input of the CLI and of the kernel macro.
+pub const ANNEX_A: &str = include_str!("../derivations/annex-a.versor");
+/// The name under which [`ANNEX_A`] is reported.
+pub const ANNEX_A_NAME: &str = "annex-a.versor";
+
+/// Reads a derivation file with the size limit applied before reading, and a clear error for a
+/// file that is missing, unreadable or not UTF-8.
+pub fn read_source(path: &std::path::Path, limits: &Limits) -> Result<String, String> {
+    let shown = path.display();
+    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read `{shown}`: {e}"))?;
+    if meta.is_dir() {
+        return Err(format!("`{shown}` is a directory, not a derivation file"));
+    }
+    if meta.len() > limits.max_file_bytes as u64 {
+        return Err(format!(
+            "`{shown}` has {} bytes, more than the limit `max_file_bytes` = {}; {}",
+            meta.len(),
+            limits.max_file_bytes,
+            Limits::how_to_raise("max_file_bytes")
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read `{shown}`: {e}"))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        format!("`{shown}` is not UTF-8 text: invalid byte at offset {at}")
+    })
+}
+pub mod codegen;
+pub mod kernel;

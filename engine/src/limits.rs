@@ -64,9 +64,7 @@ impl Limits {
         match name {
             "max_file_bytes" => self.max_file_bytes = usize::try_from(value).map_err(|_| too_big())?,
             "max_nesting" => self.max_nesting = usize::try_from(value).map_err(|_| too_big())?,
-            "max_number_digits" => {
-                self.max_number_digits = usize::try_from(value).map_err(|_| too_big())?
-            }
+            "max_number_digits" => self.max_number_digits = usize::try_from(value).map_err(|_| too_big())?,
             "max_exponent" => self.max_exponent = u32::try_from(value).map_err(|_| too_big())?,
             "max_degree" => {
                 // Exponents are stored in one byte per variable.
@@ -94,8 +92,6 @@ impl Limits {
 
     /// The hint appended to every limit diagnostic.
     pub fn how_to_raise(name: &str) -> String {
-        format!(
-            "raise it with `versor verify --limit {name}=N`, or `limits({name} = N)` in the macro"
-        )
+        format!("raise it with `versor verify --limit {name}=N`, or `limits({name} = N)` in the macro")
     }
 }

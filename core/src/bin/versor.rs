@@ -1,1 +1,139 @@
-fn main() {}
+//! The `versor` command line: verify a derivation, emit a kernel, render the docs.
+//!
+//! With no arguments it runs the main job on the embedded Annex A: replays every equation, prints
+//! the verdicts and the errata, then shows the kernel the macro generates from (A.38).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use versor_engine::{Limits, report};
+
+#[derive(Parser)]
+#[command(
+    name = "versor",
+    version,
+    about = "Replay a printed derivation exactly, and generate verified kernels from it"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Replay a derivation file and give the verdict of every equation (default: Annex A).
+    Verify {
+        /// The derivation file; without it, the embedded Annex A.
+        file: Option<PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+        /// Raise or lower a limit, e.g. `--limit max_terms=1000000` (repeatable).
+        #[arg(long = "limit", value_name = "NAME=N")]
+        limits: Vec<String>,
+    },
+    /// Print generated kernels exactly as the `#[kernel]` macro emits them, with their op counts.
+    ///
+    /// Without `--claim`: the kernels of the versor crate itself. With it: one kernel of the
+    /// given claim, form and signature.
+    Emit {
+        /// The label of the claim to build from, e.g. "(A.38)".
+        #[arg(long)]
+        claim: Option<String>,
+        /// The derivation file (default: the embedded Annex A).
+        #[arg(long)]
+        derivation: Option<PathBuf>,
+        /// homogeneous, unit or normalised.
+        #[arg(long, default_value = "homogeneous")]
+        form: String,
+        /// The signature of the function to generate.
+        #[arg(long, default_value = "pub fn rotation(q: [f64; 4]) -> [[f64; 3]; 3];")]
+        signature: String,
+    },
+}
+
+/// The source of the versor crate's kernels: `versor emit` expands the very items the macro does.
+const KERNELS_RS: &str = include_str!("../kernels.rs");
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Text,
+    Json,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let command =
+        cli.command.unwrap_or(Command::Verify { file: None, format: Format::Text, limits: Vec::new() });
+    match run(command) {
+        Ok(code) => code,
+        Err(msg) => {
+            eprintln!("versor: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn parse_limits(specs: &[String]) -> Result<Limits, String> {
+    let mut limits = Limits::default();
+    for s in specs {
+        let (name, value) = s.split_once('=').ok_or_else(|| format!("`--limit {s}`: expected NAME=N"))?;
+        let value: u64 =
+            value.trim().parse().map_err(|_| format!("`--limit {s}`: `{value}` is not a whole number"))?;
+        limits.set(name.trim(), value)?;
+    }
+    Ok(limits)
+}
+
+/// The file's name and text: a path given, or the embedded annex.
+fn source(file: &Option<PathBuf>, limits: &Limits) -> Result<(String, String), String> {
+    match file {
+        Some(path) => Ok((path.display().to_string(), versor_engine::read_source(path, limits)?)),
+        None => Ok((versor_engine::ANNEX_A_NAME.to_string(), versor_engine::ANNEX_A.to_string())),
+    }
+}
+
+fn run(command: Command) -> Result<ExitCode, String> {
+    match command {
+        Command::Verify { file, format, limits } => {
+            let limits = parse_limits(&limits)?;
+            let (name, text) = source(&file, &limits)?;
+            let replay = versor_engine::replay(&name, &text, &limits);
+            match format {
+                Format::Text => print!("{}", report::text::render(&replay, true)),
+                Format::Json => println!("{}", report::json::render(&replay)),
+            }
+            Ok(if replay.verified() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+        }
+        Command::Emit { claim, derivation, form, signature } => {
+            let kernels = match claim {
+                None => versor_engine::kernel::kernels_in(KERNELS_RS, None).map_err(|e| e.to_string())?,
+                Some(claim) => {
+                    let mut args = format!("claim = {claim:?}, form = {form:?}");
+                    if let Some(d) = derivation {
+                        args.push_str(&format!(", derivation = {:?}", d.display().to_string()));
+                    }
+                    let args: proc_macro2::TokenStream = args.parse().map_err(|e| format!("{e}"))?;
+                    let item: proc_macro2::TokenStream =
+                        signature.parse().map_err(|e| format!("`--signature`: {e}"))?;
+                    let cwd = std::env::current_dir().ok();
+                    vec![versor_engine::kernel::generate(args, item, cwd.as_deref())]
+                }
+            };
+            let mut failed = false;
+            for k in kernels {
+                match k {
+                    Ok(k) => {
+                        println!("// {}: {} form of ({}), {}", k.derivation, k.form.name(), k.claim, k.ops);
+                        println!("{}", versor_engine::kernel::pretty(&k.item).map_err(|e| e.to_string())?);
+                    }
+                    Err(e) => {
+                        eprintln!("versor: {}", e.error);
+                        failed = true;
+                    }
+                }
+            }
+            Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+        }
+    }
+}

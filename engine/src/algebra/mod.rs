@@ -1,1 +1,14 @@
 //! Exact algebra: rationals, monomials, canonical polynomials, Gröbner bases.
+//!
+//! Everything here is exact so that a verdict is a proof, not a floating-point guess; the
+//! canonical forms make "equal" a structural comparison.
+
+pub mod groebner;
+pub mod monomial;
+pub mod poly;
+pub mod rational;
+
+pub use groebner::{Budget, BudgetExceeded, GroebnerBasis};
+pub use monomial::{Monomial, Var};
+pub use poly::{LimitExceeded, Poly, PolyStyle};
+pub use rational::Rational;

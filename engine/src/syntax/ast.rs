@@ -120,13 +120,24 @@ pub enum ExprKind {
     Paren(Box<Expr>),
     /// `−e` (also `-e`).
     Neg(Box<Expr>),
-    Binary { op: BinOp, op_span: Span, lhs: Box<Expr>, rhs: Box<Expr> },
+    Binary {
+        op: BinOp,
+        op_span: Span,
+        lhs: Box<Expr>,
+        rhs: Box<Expr>,
+    },
     /// `a × b × c …` with no brackets: three or more operands of ×, whose grouping the text
     /// does not say (× is not associative). `op_spans[i]` is the × between `items[i]` and
     /// `items[i+1]`.
-    CrossChain { items: Vec<Expr>, op_spans: Vec<Span> },
+    CrossChain {
+        items: Vec<Expr>,
+        op_spans: Vec<Span>,
+    },
     /// `f(a, b)`: a call of a builtin function (`conj`, `vec`, `dot`, …).
-    Call { func: Ident, args: Vec<Expr> },
+    Call {
+        func: Ident,
+        args: Vec<Expr>,
+    },
     /// `(s, v)`: a quaternion from a scalar and a vector.
     Tuple(Vec<Expr>),
     /// `⟨a b c⟩` or `<a, b, c>`.
@@ -134,7 +145,11 @@ pub enum ExprKind {
     /// `[a b c; d e f; g h i]`: rows of entries.
     MatLit(Vec<Vec<Expr>>),
     /// `e^n`, `e²`, `e⁻¹`, `e^-1`: an integer exponent as written.
-    Pow { base: Box<Expr>, exp: i64, exp_span: Span },
+    Pow {
+        base: Box<Expr>,
+        exp: i64,
+        exp_span: Span,
+    },
     /// `eᵀ` or `e^T`.
     Transpose(Box<Expr>),
     /// `q̄` (combining overline or macron after a name or closing bracket).

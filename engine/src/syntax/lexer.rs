@@ -1,1 +1,728 @@
-//! Lexer (to be written).
+//! Lexer: source text → tokens with byte spans and whitespace flags.
+//!
+//! The lexer knows nothing about statements or brackets; it only needs one bit of context, "is
+//! this the first token of its line", to recognise equation labels like `(A.38)`. Everything
+//! else that depends on position (statement ends, the whitespace rule inside vectors and
+//! matrices) is decided by the parser from the flags on each token.
+//!
+//! Bad input never stops the lexer: an unexpected character, an unterminated string or a number
+//! that is too long becomes a [`Tok::Error`] token carrying its diagnostic, so the parser can
+//! drop just the statement it is in (or, on a `printed` or prose line, discard it unseen).
+
+use crate::diag::{Diagnostic, Span};
+use crate::limits::Limits;
+
+/// The four kinds of bracket that must balance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Bracket {
+    /// `( )`
+    Paren,
+    /// `[ ]`
+    Square,
+    /// `< >`
+    Angle,
+    /// `⟨ ⟩`
+    Math,
+}
+
+impl Bracket {
+    pub(crate) fn open_str(self) -> &'static str {
+        match self {
+            Bracket::Paren => "(",
+            Bracket::Square => "[",
+            Bracket::Angle => "<",
+            Bracket::Math => "⟨",
+        }
+    }
+
+    pub(crate) fn close_str(self) -> &'static str {
+        match self {
+            Bracket::Paren => ")",
+            Bracket::Square => "]",
+            Bracket::Angle => ">",
+            Bracket::Math => "⟩",
+        }
+    }
+}
+
+/// Reserved words. `dot` and `cross` are operators (and builtin functions when a `(` follows
+/// directly); the others introduce or structure statements.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Kw {
+    Symbols,
+    Symbol,
+    Let,
+    Such,
+    That,
+    Assume,
+    Printed,
+    Reading,
+    Erratum,
+    Dot,
+    Cross,
+}
+
+impl Kw {
+    fn from_word(word: &str) -> Option<Kw> {
+        Some(match word {
+            "symbols" => Kw::Symbols,
+            "symbol" => Kw::Symbol,
+            "let" => Kw::Let,
+            "such" => Kw::Such,
+            "that" => Kw::That,
+            "assume" => Kw::Assume,
+            "printed" => Kw::Printed,
+            "reading" => Kw::Reading,
+            "erratum" => Kw::Erratum,
+            "dot" => Kw::Dot,
+            "cross" => Kw::Cross,
+            _ => return None,
+        })
+    }
+
+    pub(crate) fn as_str(self) -> &'static str {
+        match self {
+            Kw::Symbols => "symbols",
+            Kw::Symbol => "symbol",
+            Kw::Let => "let",
+            Kw::Such => "such",
+            Kw::That => "that",
+            Kw::Assume => "assume",
+            Kw::Printed => "printed",
+            Kw::Reading => "reading",
+            Kw::Erratum => "erratum",
+            Kw::Dot => "dot",
+            Kw::Cross => "cross",
+        }
+    }
+
+    /// Keywords that can only begin a statement: a line starting with one of them is a new
+    /// statement even inside an unclosed bracket.
+    pub(crate) fn starts_statement(self) -> bool {
+        !matches!(self, Kw::Dot | Kw::Cross | Kw::Such | Kw::That)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Tok {
+    /// A name that is not a keyword, in canonical spelling (see [`super::ast::Ident`]).
+    Name(String),
+    Kw(Kw),
+    /// Digits with an optional fraction, as written.
+    Num(String),
+    /// A string literal, escapes resolved.
+    Str(String),
+    /// `(A.38)` at the start of a line: the text between the parentheses.
+    Label(String),
+    Plus,
+    /// `-` or `−`.
+    Minus,
+    Star,
+    /// `∘`
+    Compose,
+    /// `•`, `·`, `⋅` or `.` (the keyword `dot` is [`Kw::Dot`]).
+    DotOp,
+    /// `×` (the keyword `cross` is [`Kw::Cross`]).
+    CrossOp,
+    Slash,
+    Caret,
+    Eq,
+    Comma,
+    Semi,
+    Bar,
+    Open(Bracket),
+    Close(Bracket),
+    /// Superscript digits, optionally after `⁻`: an exponent.
+    Super(i64),
+    /// `ᵀ`
+    Transpose,
+    /// A combining overline (U+0305) or macron (U+0304).
+    Overline,
+    /// Something that could not be lexed; the diagnostic says what.
+    Error(Box<Diagnostic>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Token {
+    pub kind: Tok,
+    pub span: Span,
+    /// Whitespace, a comment, a line break or the start of the input comes right before.
+    pub space_before: bool,
+    /// Whitespace, a comment, a line break or the end of the input comes right after.
+    pub space_after: bool,
+    /// The first token of its line.
+    pub line_start: bool,
+    /// A line holding nothing but whitespace lies between the previous token and this one.
+    pub blank_before: bool,
+    /// Made up by the parser to close a bracket the text left open (never produced by the lexer).
+    pub virtual_: bool,
+}
+
+impl Token {
+    /// True for the tokens after which a line break does not end the statement.
+    pub(crate) fn continues_line(&self) -> bool {
+        matches!(
+            self.kind,
+            Tok::Plus
+                | Tok::Minus
+                | Tok::Star
+                | Tok::Compose
+                | Tok::DotOp
+                | Tok::CrossOp
+                | Tok::Slash
+                | Tok::Eq
+                | Tok::Comma
+                | Tok::Kw(Kw::Dot | Kw::Cross)
+        )
+    }
+}
+
+/// Shown with "`let` is a keyword" errors.
+pub(crate) const KEYWORD_NOTE: &str = "the keywords are symbols, symbol, let, such, that, assume, printed, \
+                            reading, erratum, dot and cross";
+
+pub(crate) fn is_letter(c: char) -> bool {
+    // `ᵀ` is a modifier letter (so `is_alphabetic`), but here it is the transpose postfix.
+    c.is_alphabetic() && c != 'ᵀ'
+}
+
+/// Mathematical Bold letters (Latin and Greek), which name vectors.
+fn is_bold(c: char) -> bool {
+    matches!(c as u32, 0x1D400..=0x1D433 | 0x1D6A8..=0x1D6E1)
+}
+
+fn is_prime(c: char) -> bool {
+    c == '\'' || c == '′'
+}
+
+fn subscript_digit(c: char) -> Option<char> {
+    ('₀'..='₉').contains(&c).then(|| char::from(b'0' + (c as u32 - '₀' as u32) as u8))
+}
+
+fn superscript_digit(c: char) -> Option<u8> {
+    Some(match c {
+        '⁰' => 0,
+        '¹' => 1,
+        '²' => 2,
+        '³' => 3,
+        '⁴'..='⁹' => (c as u32 - '⁴' as u32) as u8 + 4,
+        _ => return None,
+    })
+}
+
+/// Mathematical Bold for an ASCII letter (`**q**` spells `𝐪`).
+fn bold(c: char) -> char {
+    let code = if c.is_ascii_lowercase() {
+        0x1D41A + (c as u32 - 'a' as u32)
+    } else {
+        0x1D400 + (c as u32 - 'A' as u32)
+    };
+    char::from_u32(code).unwrap_or(c)
+}
+
+pub(crate) fn limit_diag(name: &str, span: Span, message: String) -> Diagnostic {
+    Diagnostic::error("limit", span, message)
+        .with_label(format!("limit `{name}`"))
+        .with_note(Limits::how_to_raise(name))
+}
+
+struct Lexer<'a> {
+    src: &'a str,
+    pos: usize,
+    /// Lexing stops here (the end of the range being lexed).
+    end: usize,
+    limits: &'a Limits,
+    labels: bool,
+    toks: Vec<Token>,
+    /// Whitespace (or the start of input) since the last token.
+    space: bool,
+    /// No token yet on the current line.
+    line_start: bool,
+    /// The current line has a token or a comment (so it is not blank).
+    line_has_content: bool,
+    /// A blank line since the last token.
+    blank: bool,
+}
+
+/// Splits `src[range]` into tokens, with spans that are offsets into the whole of `src` (so the
+/// text of a `printed` line, lexed on its own, still gets file positions). `labels`: recognise
+/// `(A.38)` at line starts (off for the text of a `printed` line, which is a statement body).
+pub(crate) fn lex(src: &str, range: std::ops::Range<usize>, limits: &Limits, labels: bool) -> Vec<Token> {
+    let mut lx = Lexer {
+        src,
+        pos: range.start,
+        end: range.end,
+        limits,
+        labels,
+        toks: Vec::new(),
+        space: true,
+        line_start: true,
+        line_has_content: false,
+        blank: false,
+    };
+    lx.run();
+    let mut toks = lx.toks;
+    for i in 0..toks.len() {
+        toks[i].space_after = toks.get(i + 1).is_none_or(|t| t.space_before);
+    }
+    toks
+}
+
+impl<'a> Lexer<'a> {
+    /// The unlexed rest of the range.
+    fn rest(&self) -> &'a str {
+        &self.src[self.pos..self.end]
+    }
+
+    fn peek(&self) -> Option<char> {
+        self.rest().chars().next()
+    }
+
+    fn peek_at(&self, pos: usize) -> Option<char> {
+        self.src.get(pos..self.end).and_then(|s| s.chars().next())
+    }
+
+    fn push(&mut self, kind: Tok, start: usize) {
+        self.toks.push(Token {
+            kind,
+            span: Span::new(start, self.pos),
+            space_before: self.space,
+            space_after: false,
+            line_start: self.line_start,
+            blank_before: self.blank,
+            virtual_: false,
+        });
+        self.space = false;
+        self.line_start = false;
+        self.blank = false;
+        self.line_has_content = true;
+    }
+
+    fn error(&mut self, start: usize, diag: Diagnostic) {
+        self.push(Tok::Error(Box::new(diag)), start);
+    }
+
+    fn run(&mut self) {
+        while let Some(c) = self.peek() {
+            let start = self.pos;
+            if c == '\n' {
+                if !self.line_has_content {
+                    self.blank = true;
+                }
+                self.pos += 1;
+                self.space = true;
+                self.line_start = true;
+                self.line_has_content = false;
+                continue;
+            }
+            if c.is_whitespace() {
+                self.pos += c.len_utf8();
+                self.space = true;
+                continue;
+            }
+            if c == '#' {
+                self.pos += self.rest().find('\n').unwrap_or(self.end - self.pos);
+                self.space = true;
+                self.line_has_content = true;
+                continue;
+            }
+            let label = (c == '(' && self.line_start && self.labels).then(|| self.label()).flatten();
+            if let Some((text, end)) = label {
+                self.pos = end;
+                self.push(Tok::Label(text), start);
+                continue;
+            }
+            if is_letter(c) {
+                self.name(start);
+                continue;
+            }
+            if let Some(end) = (c == '*').then(|| self.bold_name_end(start)).flatten() {
+                self.bold_name(start, end);
+                continue;
+            }
+            if c.is_ascii_digit() {
+                self.number(start);
+                continue;
+            }
+            if c == '"' {
+                self.string(start);
+                continue;
+            }
+            if superscript_digit(c).is_some() || c == '⁻' {
+                self.superscript(start);
+                continue;
+            }
+            self.pos += c.len_utf8();
+            let kind = match c {
+                '+' => Tok::Plus,
+                '-' | '−' => Tok::Minus,
+                '*' => Tok::Star,
+                '∘' => Tok::Compose,
+                '•' | '·' | '⋅' | '.' => Tok::DotOp,
+                '×' => Tok::CrossOp,
+                '/' => Tok::Slash,
+                '^' => Tok::Caret,
+                '=' => Tok::Eq,
+                ',' => Tok::Comma,
+                ';' => Tok::Semi,
+                '|' => Tok::Bar,
+                '(' => Tok::Open(Bracket::Paren),
+                ')' => Tok::Close(Bracket::Paren),
+                '[' => Tok::Open(Bracket::Square),
+                ']' => Tok::Close(Bracket::Square),
+                '<' => Tok::Open(Bracket::Angle),
+                '>' => Tok::Close(Bracket::Angle),
+                '⟨' => Tok::Open(Bracket::Math),
+                '⟩' => Tok::Close(Bracket::Math),
+                'ᵀ' => Tok::Transpose,
+                '\u{305}' | '\u{304}' => Tok::Overline,
+                _ => {
+                    let span = Span::new(start, self.pos);
+                    let mut d = Diagnostic::error("syntax", span, unexpected_char_message(c))
+                        .with_label("not part of the language");
+                    if is_prime(c) {
+                        d = d.with_note("a prime must directly follow a name, as in `x'`");
+                    } else if c == '_' {
+                        d = d.with_note("`_` may only join letters (`x_y`) or start a subscript (`x_0`)");
+                    }
+                    Tok::Error(Box::new(d))
+                }
+            };
+            self.push(kind, start);
+        }
+    }
+
+    /// `(LETTER [A-Za-z0-9]* . DIGITS [A-Za-z0-9']*)` followed by whitespace, a comment or the end.
+    fn label(&self) -> Option<(String, usize)> {
+        let s = &self.src[self.pos + 1..self.end];
+        let b = s.as_bytes();
+        let mut i = 0;
+        if !b.first()?.is_ascii_alphabetic() {
+            return None;
+        }
+        while i < b.len() && b[i].is_ascii_alphanumeric() {
+            i += 1;
+        }
+        if b.get(i) != Some(&b'.') {
+            return None;
+        }
+        i += 1;
+        let digits = i;
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        if i == digits {
+            return None;
+        }
+        while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'\'') {
+            i += 1;
+        }
+        if b.get(i) != Some(&b')') {
+            return None;
+        }
+        let end = self.pos + 1 + i + 1;
+        match self.peek_at(end) {
+            None => {}
+            Some(c) if c.is_whitespace() || c == '#' => {}
+            Some(_) => return None,
+        }
+        Some((s[..i].to_string(), end))
+    }
+
+    /// A name: letters (and `_`+letter), primes, an optional subscript, primes. A switch between
+    /// bold and plain letters ends the name: `R𝐱'` is `R 𝐱'` (a matrix times a vector), as
+    /// printed, never one name.
+    fn name(&mut self, start: usize) {
+        let mut letters = String::new();
+        let bold = self.peek().is_some_and(is_bold);
+        let same = |c: char| is_letter(c) && is_bold(c) == bold;
+        while let Some(c) = self.peek() {
+            if same(c) {
+                letters.push(c);
+                self.pos += c.len_utf8();
+            } else if c == '_' && self.peek_at(self.pos + 1).is_some_and(same) {
+                letters.push('_');
+                self.pos += 1;
+            } else {
+                break;
+            }
+        }
+        let bare = self.primes_and_subscript(&mut letters);
+        match bare.then(|| Kw::from_word(&letters)).flatten() {
+            Some(kw) => self.push(Tok::Kw(kw), start),
+            None => self.push(Tok::Name(letters), start),
+        }
+    }
+
+    /// Where the `**letters**` starting at `start` ends, if it is one.
+    fn bold_name_end(&self, start: usize) -> Option<usize> {
+        let inner = self.src[start..self.end].strip_prefix("**")?;
+        let n = inner.bytes().take_while(u8::is_ascii_alphabetic).count();
+        (n > 0 && inner[n..].starts_with("**")).then_some(start + 2 + n + 2)
+    }
+
+    fn bold_name(&mut self, start: usize, end: usize) {
+        let mut letters: String = self.src[start + 2..end - 2].chars().map(bold).collect();
+        self.pos = end;
+        self.primes_and_subscript(&mut letters);
+        self.push(Tok::Name(letters), start);
+    }
+
+    /// Reads the primes, subscript and primes after a name's letters, appending the canonical
+    /// spelling (primes as `'`, then ASCII digits) to `name`. True if there were none.
+    fn primes_and_subscript(&mut self, name: &mut String) -> bool {
+        let before = self.pos;
+        let mut primes = self.primes();
+        let mut digits = String::new();
+        match self.peek() {
+            Some(c) if c.is_ascii_digit() => self.ascii_digits(&mut digits),
+            Some('_') if self.peek_at(self.pos + 1).is_some_and(|c| c.is_ascii_digit()) => {
+                self.pos += 1;
+                self.ascii_digits(&mut digits);
+            }
+            Some(c) if subscript_digit(c).is_some() => {
+                while let Some(d) = self.peek().and_then(subscript_digit) {
+                    digits.push(d);
+                    self.pos += '₀'.len_utf8();
+                }
+            }
+            _ => {}
+        }
+        primes += self.primes();
+        name.extend(std::iter::repeat_n('\'', primes));
+        name.push_str(&digits);
+        self.pos == before
+    }
+
+    fn primes(&mut self) -> usize {
+        let mut n = 0;
+        while let Some(c) = self.peek().filter(|&c| is_prime(c)) {
+            self.pos += c.len_utf8();
+            n += 1;
+        }
+        n
+    }
+
+    fn ascii_digits(&mut self, out: &mut String) {
+        let n = self.rest().bytes().take_while(u8::is_ascii_digit).count();
+        out.push_str(&self.src[self.pos..self.pos + n]);
+        self.pos += n;
+    }
+
+    /// Digits, then `.` and digits if a digit follows the `.`.
+    fn number(&mut self, start: usize) {
+        let mut text = String::new();
+        self.ascii_digits(&mut text);
+        if self.peek() == Some('.') && self.peek_at(self.pos + 1).is_some_and(|c| c.is_ascii_digit()) {
+            text.push('.');
+            self.pos += 1;
+            self.ascii_digits(&mut text);
+        }
+        let digits = text.len() - usize::from(text.contains('.'));
+        if digits > self.limits.max_number_digits {
+            let span = Span::new(start, self.pos);
+            let msg = format!(
+                "this number has {digits} digits, more than the limit `max_number_digits` ({})",
+                self.limits.max_number_digits
+            );
+            self.error(start, limit_diag("max_number_digits", span, msg));
+        } else {
+            self.push(Tok::Num(text), start);
+        }
+    }
+
+    /// `"…"` with the escapes `\"` and `\\`; never runs past the end of the line.
+    fn string(&mut self, start: usize) {
+        self.pos += 1;
+        let mut value = String::new();
+        let mut bad_escape: Option<Span> = None;
+        loop {
+            match self.peek() {
+                None | Some('\n') => {
+                    let span = Span::new(start, self.pos);
+                    let d = Diagnostic::error("syntax", span, "unterminated string")
+                        .with_label("this string has no closing `\"` on its line");
+                    self.error(start, d);
+                    return;
+                }
+                Some('"') => {
+                    self.pos += 1;
+                    break;
+                }
+                Some('\\') => {
+                    self.pos += 1;
+                    match self.peek() {
+                        Some(c @ ('"' | '\\')) => {
+                            value.push(c);
+                            self.pos += 1;
+                        }
+                        Some(c) if c != '\n' => {
+                            bad_escape.get_or_insert(Span::new(self.pos - 1, self.pos + c.len_utf8()));
+                            self.pos += c.len_utf8();
+                        }
+                        _ => {}
+                    }
+                }
+                Some(c) => {
+                    value.push(c);
+                    self.pos += c.len_utf8();
+                }
+            }
+        }
+        match bad_escape {
+            Some(span) => {
+                let text = &self.src[span.range()];
+                let d = Diagnostic::error("syntax", span, format!("unknown escape `{text}` in a string"))
+                    .with_label("unknown escape")
+                    .with_note("the only escapes are `\\\"` for `\"` and `\\\\` for `\\`");
+                self.error(start, d);
+            }
+            None => self.push(Tok::Str(value), start),
+        }
+    }
+
+    /// Superscript digits (an exponent), optionally after `⁻`.
+    fn superscript(&mut self, start: usize) {
+        let negative = self.peek() == Some('⁻');
+        if negative {
+            self.pos += '⁻'.len_utf8();
+        }
+        let mut digits = String::new();
+        while let Some(c) = self.peek() {
+            let Some(d) = superscript_digit(c) else { break };
+            digits.push(char::from(b'0' + d));
+            self.pos += c.len_utf8();
+        }
+        let span = Span::new(start, self.pos);
+        if digits.is_empty() {
+            let d = Diagnostic::error("syntax", span, "expected superscript digits after `⁻`")
+                .with_label("a negative exponent is written `⁻¹`, `⁻²`, …");
+            return self.error(start, d);
+        }
+        if digits.len() > self.limits.max_number_digits {
+            let msg = format!(
+                "this exponent has {} digits, more than the limit `max_number_digits` ({})",
+                digits.len(),
+                self.limits.max_number_digits
+            );
+            return self.error(start, limit_diag("max_number_digits", span, msg));
+        }
+        let signed = if negative { format!("-{digits}") } else { digits };
+        match signed.parse::<i64>() {
+            Ok(n) => self.push(Tok::Super(n), start),
+            Err(_) => self.error(start, exponent_too_large(span)),
+        }
+    }
+}
+
+pub(crate) fn exponent_too_large(span: Span) -> Diagnostic {
+    limit_diag(
+        "max_exponent",
+        span,
+        "this exponent is too large: it does not fit in a 64-bit integer (limit `max_exponent`)".to_string(),
+    )
+}
+
+fn unexpected_char_message(c: char) -> String {
+    if c.is_ascii_graphic() {
+        format!("unexpected character `{c}`")
+    } else if c.is_control() {
+        format!("unexpected character U+{:04X}", c as u32)
+    } else {
+        format!("unexpected character `{c}` (U+{:04X})", c as u32)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kinds(src: &str) -> Vec<Tok> {
+        lex(src, 0..src.len(), &Limits::default(), true).into_iter().map(|t| t.kind).collect()
+    }
+
+    fn name(s: &str) -> Tok {
+        Tok::Name(s.to_string())
+    }
+
+    #[test]
+    fn names_are_canonical() {
+        for (src, canon) in [
+            ("q0", "q0"),
+            ("q₀", "q0"),
+            ("q_0", "q0"),
+            ("x′₁", "x'1"),
+            ("x'_1", "x'1"),
+            ("x_1'", "x'1"),
+            ("x'1", "x'1"),
+            ("**x**'", "𝐱'"),
+            ("**Q**", "𝐐"),
+            ("𝐪", "𝐪"),
+            ("θ", "θ"),
+            ("such_that", "such_that"),
+        ] {
+            assert_eq!(kinds(src), vec![name(canon)], "{src}");
+        }
+    }
+
+    #[test]
+    fn a_subscript_ends_the_name() {
+        assert_eq!(kinds("q0q3"), vec![name("q0"), name("q3")]);
+        assert_eq!(kinds("2q1q2"), vec![Tok::Num("2".into()), name("q1"), name("q2")]);
+        // Bold and plain letters do not mix in one name.
+        assert_eq!(kinds("R𝐱'"), vec![name("R"), name("𝐱'")]);
+        assert_eq!(kinds("𝐪x 𝐚𝐛"), vec![name("𝐪"), name("x"), name("𝐚𝐛")]);
+    }
+
+    #[test]
+    fn keywords_only_when_bare() {
+        assert_eq!(kinds("dot dot'"), vec![Tok::Kw(Kw::Dot), name("dot'")]);
+        assert_eq!(kinds("let"), vec![Tok::Kw(Kw::Let)]);
+    }
+
+    #[test]
+    fn postfix_tokens() {
+        assert_eq!(
+            kinds("q̄ᵀ²⁻¹"),
+            vec![name("q"), Tok::Overline, Tok::Transpose, Tok::Super(2), Tok::Super(-1)]
+        );
+    }
+
+    #[test]
+    fn labels_only_at_line_start() {
+        assert_eq!(kinds("(A.38u) x")[0], Tok::Label("A.38u".into()));
+        assert_eq!(kinds("x (A.38) x")[1], Tok::Open(Bracket::Paren));
+        assert_eq!(kinds("(A.38)x")[0], Tok::Open(Bracket::Paren));
+        assert_eq!(kinds("(A.38)")[0], Tok::Label("A.38".into()));
+    }
+
+    #[test]
+    fn numbers_and_dots() {
+        assert_eq!(kinds("0.5"), vec![Tok::Num("0.5".into())]);
+        assert_eq!(kinds("2.x"), vec![Tok::Num("2".into()), Tok::DotOp, name("x")]);
+    }
+
+    #[test]
+    fn flags() {
+        let t = lex("a -b\n  c", 0..8, &Limits::default(), true);
+        assert!(t[1].space_before && !t[1].space_after);
+        assert!(t[2].space_after && !t[2].space_before);
+        assert!(t[3].line_start && !t[3].blank_before);
+        let t = lex("a\n\n# c\nb", 0..8, &Limits::default(), true);
+        assert!(t[1].blank_before);
+    }
+
+    #[test]
+    fn strings() {
+        assert_eq!(kinds(r#""a \"b\" \\""#), vec![Tok::Str(r#"a "b" \"#.into())]);
+        assert!(matches!(&kinds("\"abc\nx")[..], [Tok::Error(_), Tok::Name(_)]));
+    }
+
+    #[test]
+    fn errors_are_tokens() {
+        match &kinds("a @ b")[1] {
+            Tok::Error(d) => assert_eq!(d.message, "unexpected character `@`"),
+            t => panic!("{t:?}"),
+        }
+    }
+}

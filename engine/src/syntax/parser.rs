@@ -1,8 +1,703 @@
-//! Parser (to be written).
-use super::ast::File;
-use crate::diag::Diagnostic;
-use crate::limits::Limits;
+//! Parser: tokens → [`File`], one statement at a time.
+//!
+//! The work is done in three steps, each in its own place:
+//!
+//! 1. [`split`](split::split) cuts the tokens into statements (a newline at bracket depth 0
+//!    ends one, unless the line ends in an operator or the next one starts with `=`);
+//! 2. [`balance`](split::balance) matches the brackets of a statement, reporting and repairing
+//!    any that do not match;
+//! 3. recursive descent builds the statement ([`Parser::statement`]) and its expressions
+//!    (`expr.rs`, a precedence ladder).
+//!
+//! A statement with any error is reported and left out; the next statement is parsed normally.
+//! The `printed` line of an erratum block is parsed on its own by the same machinery, and what it
+//! reports goes into the erratum rather than into the file's diagnostics.
 
-pub fn parse(_source: &str, _limits: &Limits) -> (File, Vec<Diagnostic>) {
-    (File::default(), Vec::new())
+mod expr;
+mod split;
+
+use super::ast::{Erratum, File, Ident, Label, Pattern, Stmt, StmtKind};
+use super::lexer::{Kw, Tok, Token, lex};
+use crate::diag::{Diagnostic, Span};
+use crate::limits::Limits;
+use split::{SegKind, Segment, balance, split};
+
+/// Parses a whole derivation file. Never fails as a whole: statements that could not be parsed
+/// are left out of the [`File`] and every error found is in the returned list (sorted by
+/// position).
+pub fn parse(source: &str, limits: &Limits) -> (File, Vec<Diagnostic>) {
+    let toks = lex(source, 0..source.len(), limits, true);
+    let segs = split(source, &toks);
+    let mut fp =
+        FileParser { src: source, toks: &toks, segs: &segs, limits, stmts: Vec::new(), diags: Vec::new() };
+    let mut i = 0;
+    while i < segs.len() {
+        i = fp.segment(i);
+    }
+    let mut diags = fp.diags;
+    diags.sort_by_key(|d| (d.span.start, d.span.end));
+    (File { stmts: fp.stmts }, diags)
+}
+
+/// Walks the statements of one file.
+struct FileParser<'a> {
+    src: &'a str,
+    toks: &'a [Token],
+    segs: &'a [Segment],
+    limits: &'a Limits,
+    stmts: Vec<Stmt>,
+    diags: Vec<Diagnostic>,
+}
+
+/// Splits a leading label off a statement's tokens.
+fn take_label(toks: &[Token]) -> (Option<Label>, &[Token]) {
+    match toks.first() {
+        Some(Token { kind: Tok::Label(text), span, .. }) => {
+            (Some(Label { text: text.clone(), span: *span }), &toks[1..])
+        }
+        _ => (None, toks),
+    }
+}
+
+fn lex_errors(toks: &[Token]) -> impl Iterator<Item = Diagnostic> + '_ {
+    toks.iter().filter_map(|t| match &t.kind {
+        Tok::Error(d) => Some((**d).clone()),
+        _ => None,
+    })
+}
+
+/// From the first to the last real token.
+fn span_of(toks: &[Token]) -> Option<Span> {
+    let first = toks.first()?;
+    let last = toks.iter().rev().find(|t| !t.virtual_)?;
+    Some(first.span.to(last.span))
+}
+
+fn syntax(span: Span, message: impl Into<String>) -> Diagnostic {
+    Diagnostic::error("syntax", span, message)
+}
+
+const BLOCK_NOTE: &str = "an erratum block is a `printed …` line, then a `reading …` statement, then \
+                          an `erratum \"…\"` line";
+
+/// Parses `toks` (no label) as a statement body: anything but prose and erratum blocks. Every
+/// problem goes into `diags`; returns the statement if it could be built, possibly after
+/// recovering from errors (the caller decides whether a recovered statement is kept).
+fn parse_body(
+    src: &str,
+    toks: &[Token],
+    end: u32,
+    limits: &Limits,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<StmtKind> {
+    diags.extend(lex_errors(toks));
+    let balanced = balance(toks, limits);
+    diags.extend(balanced.diags);
+    if balanced.too_deep {
+        return None;
+    }
+    let mut p = Parser::new(src, balanced.toks, end, limits);
+    let kind = p.statement().ok();
+    diags.extend(p.diags);
+    kind
+}
+
+impl<'a> FileParser<'a> {
+    fn seg_toks(&self, i: usize) -> &'a [Token] {
+        &self.toks[self.segs[i].start..self.segs[i].end]
+    }
+
+    /// Handles segment `i`; returns the index of the next segment to handle.
+    fn segment(&mut self, i: usize) -> usize {
+        match self.segs[i].kind {
+            SegKind::Prose => {
+                self.prose(i);
+                i + 1
+            }
+            SegKind::Printed => self.erratum_block(i),
+            SegKind::Normal => {
+                self.normal(i);
+                i + 1
+            }
+        }
+    }
+
+    fn prose(&mut self, i: usize) {
+        let toks = self.seg_toks(i);
+        let (label, rest) = take_label(toks);
+        let gt = rest[0].span;
+        if let Some(label) = label {
+            self.diags.push(
+                syntax(label.span, "a label cannot be put on prose")
+                    .with_label("remove this label")
+                    .with_secondary(gt, "this `>` starts a line of prose"),
+            );
+            return;
+        }
+        // Strip the `>` and one space after it; keep the rest of the line as written.
+        let (from, to) = self.segs[i].raw;
+        let raw = &self.src[from..to];
+        let (skip, rest) = match raw.strip_prefix(' ') {
+            Some(rest) => (1, rest),
+            None => (0, raw),
+        };
+        let text = rest.trim_end();
+        let text_end = from + skip + text.len();
+        self.stmts.push(Stmt {
+            label: None,
+            kind: StmtKind::Prose(text.to_string()),
+            span: Span::new(gt.start as usize, text_end.max(gt.end as usize)),
+        });
+    }
+
+    fn normal(&mut self, i: usize) {
+        let toks = self.seg_toks(i);
+        let (label, body) = take_label(toks);
+        let end = toks.last().map_or(0, |t| t.span.end);
+        if let Some(t @ Token { kind: Tok::Kw(kw @ (Kw::Reading | Kw::Erratum)), .. }) = body.first() {
+            let msg = format!("`{}` must follow a `printed` line", kw.as_str());
+            self.diags
+                .push(syntax(t.span, msg).with_label("no `printed` line before this").with_note(BLOCK_NOTE));
+            self.diags.extend(lex_errors(body));
+            return;
+        }
+        if let (Some(label), true) = (&label, body.is_empty()) {
+            let end = Span { start: label.span.end, end: label.span.end };
+            let msg = format!(
+                "expected a statement after the label `{}`, found end of line",
+                self.src[label.span.range()].trim()
+            );
+            self.diags.push(syntax(end, msg).with_label("the statement goes on the same line as its label"));
+            return;
+        }
+        let before = self.diags.len();
+        let kind = parse_body(self.src, body, end, self.limits, &mut self.diags);
+        if let (Some(kind), true) = (kind, self.diags.len() == before) {
+            let span = span_of(toks).unwrap_or_default();
+            self.stmts.push(Stmt { label, kind, span });
+        }
+    }
+
+    /// `printed …` / `reading …` / `erratum "…"` starting at segment `i`.
+    fn erratum_block(&mut self, i: usize) -> usize {
+        let toks = self.seg_toks(i);
+        let (label, rest) = take_label(toks);
+        let printed_kw = rest[0].span;
+        let block_start = toks[0].span;
+        let before = self.diags.len();
+
+        // The printed form: the raw rest of the line, up to a comment, trimmed.
+        let (from, to) = self.segs[i].raw;
+        let raw = &self.src[from..to];
+        let raw = &raw[..raw.find('#').unwrap_or(raw.len())];
+        let lead = raw.len() - raw.trim_start().len();
+        let printed_text = raw.trim();
+        let printed_span = Span::new(from + lead, from + lead + printed_text.len());
+        if printed_text.is_empty() {
+            self.diags.push(
+                syntax(printed_kw, "expected the printed form after `printed`, found end of line")
+                    .with_label("nothing printed"),
+            );
+        }
+        let (printed, printed_diagnostics) = self.parse_printed(printed_span);
+        let block_head = block_start.to(printed_span).to(printed_kw);
+
+        // `reading …`
+        let next = i + 1;
+        let reading_toks = match self.segs.get(next) {
+            Some(seg) if seg.kind == SegKind::Normal => {
+                let t = self.seg_toks(next);
+                (t[0].kind == Tok::Kw(Kw::Reading)).then_some(t)
+            }
+            _ => None,
+        };
+        let Some(reading_toks) = reading_toks else {
+            let at = self
+                .segs
+                .get(next)
+                .map_or(Span::new(block_head.end as usize, block_head.end as usize), |s| {
+                    self.toks[s.start].span
+                });
+            self.diags.push(
+                syntax(block_head, "expected a `reading` line after the `printed` line")
+                    .with_label("this erratum block has no `reading`")
+                    .with_secondary(at, "expected `reading …` here")
+                    .with_note(BLOCK_NOTE),
+            );
+            return next;
+        };
+        let body = &reading_toks[1..];
+        let reading_end = reading_toks.last().map_or(0, |t| t.span.end);
+        let reading = if body.is_empty() {
+            self.diags.push(
+                syntax(reading_toks[0].span, "expected a statement after `reading`, found end of line")
+                    .with_label("the corrected statement goes here"),
+            );
+            None
+        } else if let Some(t @ Token { kind: Tok::Kw(Kw::Printed | Kw::Reading | Kw::Erratum), .. }) =
+            body.first()
+        {
+            let found = &self.src[t.span.range()];
+            self.diags.push(
+                syntax(t.span, format!("expected the corrected statement after `reading`, found `{found}`"))
+                    .with_note(BLOCK_NOTE),
+            );
+            self.diags.extend(lex_errors(body));
+            None
+        } else {
+            parse_body(self.src, body, reading_end, self.limits, &mut self.diags).map(|kind| Stmt {
+                label: label.clone(),
+                kind,
+                span: span_of(body).unwrap_or_default(),
+            })
+        };
+
+        // `erratum "reason"`
+        let next = next + 1;
+        let erratum_toks = match self.segs.get(next) {
+            Some(seg) if seg.kind == SegKind::Normal => {
+                let t = self.seg_toks(next);
+                (t[0].kind == Tok::Kw(Kw::Erratum)).then_some(t)
+            }
+            _ => None,
+        };
+        let Some(erratum_toks) = erratum_toks else {
+            let at = self
+                .segs
+                .get(next)
+                .map_or(Span::new(reading_end as usize, reading_end as usize), |s| self.toks[s.start].span);
+            self.diags.push(
+                syntax(block_head, "expected an `erratum \"…\"` line after the `reading` statement")
+                    .with_label("this erratum block gives no reason")
+                    .with_secondary(at, "expected `erratum \"…\"` here")
+                    .with_note(BLOCK_NOTE),
+            );
+            return next;
+        };
+        let reason = match erratum_toks {
+            [_, Token { kind: Tok::Str(s), span, .. }] => Some((s.clone(), *span)),
+            [kw, rest @ ..] => {
+                let errors: Vec<Diagnostic> = lex_errors(rest).collect();
+                if errors.is_empty() {
+                    let d = match rest {
+                        [] => syntax(kw.span, "expected a string `\"…\"` after `erratum`, found end of line"),
+                        [Token { kind: Tok::Str(_), .. }, extra, ..] => syntax(
+                            extra.span,
+                            format!(
+                                "expected the end of the line after the reason, found `{}`",
+                                &self.src[extra.span.range()]
+                            ),
+                        ),
+                        [t, ..] => syntax(
+                            t.span,
+                            format!(
+                                "expected a string `\"…\"` after `erratum`, found `{}`",
+                                &self.src[t.span.range()]
+                            ),
+                        ),
+                    };
+                    self.diags.push(
+                        d.with_label("the reason is one string, e.g. `erratum \"x₀ is printed for x′₀\"`"),
+                    );
+                } else {
+                    self.diags.extend(errors);
+                }
+                None
+            }
+            [] => None,
+        };
+
+        if let (Some(reading), Some((reason, reason_span)), true) =
+            (reading, reason, self.diags.len() == before)
+        {
+            let erratum = Erratum {
+                printed_text: printed_text.to_string(),
+                printed_span,
+                printed,
+                printed_diagnostics,
+                reading,
+                reason,
+                reason_span,
+            };
+            self.stmts.push(Stmt {
+                label,
+                kind: StmtKind::Erratum(Box::new(erratum)),
+                span: block_start.to(reason_span),
+            });
+        }
+        next + 1
+    }
+
+    /// Parses the text of a `printed` line (at `span` in the file) as a statement body. Its
+    /// diagnostics are returned, not reported: they are the evidence for the erratum.
+    fn parse_printed(&self, span: Span) -> (Option<Stmt>, Vec<Diagnostic>) {
+        let mut diags = Vec::new();
+        if span.start == span.end {
+            return (None, diags);
+        }
+        let toks = lex(self.src, span.range(), self.limits, false);
+        let segs = split(self.src, &toks);
+        // The text is one line, so it is one segment (prose and `printed` take the whole line).
+        let Some(seg) = segs.first() else { return (None, diags) };
+        let body = &toks[seg.start..];
+        let refuse = match (seg.kind, &body[0].kind) {
+            (SegKind::Prose, _) => Some("the printed form must be a statement, not prose"),
+            (_, Tok::Kw(Kw::Printed | Kw::Reading | Kw::Erratum)) => {
+                Some("the printed form must be an ordinary statement, not part of an erratum block")
+            }
+            _ => None,
+        };
+        if let Some(msg) = refuse {
+            diags.push(syntax(body[0].span, msg));
+            return (None, diags);
+        }
+        let stmt = parse_body(self.src, body, span.end, self.limits, &mut diags).map(|kind| Stmt {
+            label: None,
+            kind,
+            span: span_of(body).unwrap_or(span),
+        });
+        (stmt, diags)
+    }
+}
+
+/// The statement failed; its diagnostics have been recorded (or were already carried by a lexer
+/// error token).
+#[derive(Debug)]
+pub(super) struct Fail;
+
+pub(super) type PResult<T> = Result<T, Fail>;
+
+/// Recursive-descent parser over the (bracket-balanced) tokens of one statement body.
+pub(super) struct Parser<'a> {
+    src: &'a str,
+    toks: Vec<Token>,
+    pos: usize,
+    /// Where the statement ends: "end of line" is reported here.
+    end: u32,
+    limits: &'a Limits,
+    diags: Vec<Diagnostic>,
+    /// Brackets and `|` entered and not yet left; guards the recursion.
+    nest: usize,
+}
+
+impl<'a> Parser<'a> {
+    fn new(src: &'a str, toks: Vec<Token>, end: u32, limits: &'a Limits) -> Parser<'a> {
+        Parser { src, toks, pos: 0, end, limits, diags: Vec::new(), nest: 0 }
+    }
+
+    // ---- cursor -------------------------------------------------------------------------
+
+    fn peek(&self) -> Option<&Token> {
+        self.toks.get(self.pos)
+    }
+
+    fn peek_kind(&self) -> Option<&Tok> {
+        self.peek().map(|t| &t.kind)
+    }
+
+    fn nth(&self, n: usize) -> Option<&Token> {
+        self.toks.get(self.pos + n)
+    }
+
+    fn is(&self, kind: &Tok) -> bool {
+        self.peek_kind() == Some(kind)
+    }
+
+    fn bump(&mut self) -> Token {
+        let t = self.toks[self.pos].clone();
+        self.pos += 1;
+        t
+    }
+
+    fn eat(&mut self, kind: &Tok) -> Option<Span> {
+        self.is(kind).then(|| self.bump().span)
+    }
+
+    /// The span of the current token, or an empty span at the end of the statement.
+    fn here(&self) -> Span {
+        match self.peek() {
+            Some(t) if !t.virtual_ => t.span,
+            _ => Span { start: self.end, end: self.end },
+        }
+    }
+
+    fn describe(&self, t: Option<&Token>) -> String {
+        match t {
+            Some(t) if !t.virtual_ => format!("`{}`", &self.src[t.span.range()]),
+            _ => "end of line".to_string(),
+        }
+    }
+
+    /// "`x`" for the token just consumed.
+    fn prev_text(&self) -> Option<String> {
+        self.pos.checked_sub(1).map(|i| self.describe(self.toks.get(i)))
+    }
+
+    // ---- errors -------------------------------------------------------------------------
+
+    fn fail(&mut self, d: Diagnostic) -> Fail {
+        self.diags.push(d);
+        Fail
+    }
+
+    /// "expected WHAT, found X" at the current token. A lexer error token has already said what
+    /// is wrong there, so it is not reported twice.
+    fn expected(&mut self, what: &str) -> Fail {
+        if matches!(self.peek_kind(), Some(Tok::Error(_))) {
+            return Fail;
+        }
+        let found = self.describe(self.peek());
+        let d = syntax(self.here(), format!("expected {what}, found {found}"))
+            .with_label(format!("expected {what}"));
+        self.fail(d)
+    }
+
+    fn keyword_as_name(&mut self, kw: Kw) -> Fail {
+        let d = syntax(self.here(), format!("`{}` is a keyword and cannot be used as a name", kw.as_str()))
+            .with_label("keyword")
+            .with_note(super::lexer::KEYWORD_NOTE);
+        self.fail(d)
+    }
+
+    fn too_deep(&mut self, span: Span) -> Fail {
+        let max = self.limits.max_nesting;
+        let msg = format!("this expression is nested more than {max} levels deep (limit `max_nesting`)");
+        let d = super::lexer::limit_diag("max_nesting", span, msg)
+            .with_note("every bracket, prefix `−`, postfix and operator of a chain counts as one level");
+        self.fail(d)
+    }
+
+    fn enter(&mut self, span: Span) -> PResult<()> {
+        self.nest += 1;
+        if self.nest > self.limits.max_nesting {
+            return Err(self.too_deep(span));
+        }
+        Ok(())
+    }
+
+    fn leave(&mut self) {
+        self.nest -= 1;
+    }
+
+    fn expect_end(&mut self, what: &str) -> PResult<()> {
+        if self.peek().is_none() {
+            return Ok(());
+        }
+        if self.is(&Tok::Comma) {
+            let d = syntax(self.here(), format!("expected {what}, found `,`"))
+                .with_label("unexpected `,`")
+                .with_note("a quaternion `(s, 𝐯)` needs its parentheses");
+            return Err(self.fail(d));
+        }
+        Err(self.expected(what))
+    }
+
+    // ---- statements ---------------------------------------------------------------------
+
+    /// A statement body: `symbols`, `let`, `assume` or a claim.
+    pub(super) fn statement(&mut self) -> PResult<StmtKind> {
+        match self.peek_kind() {
+            None => Err(self.expected("a statement")),
+            Some(Tok::Kw(Kw::Symbols | Kw::Symbol)) => self.symbols(),
+            Some(Tok::Kw(Kw::Let)) => self.let_(),
+            Some(Tok::Kw(Kw::Assume)) => self.assume(),
+            Some(Tok::Kw(kw @ (Kw::Printed | Kw::Reading | Kw::Erratum | Kw::Such | Kw::That))) => {
+                let kw = *kw;
+                let mut d = syntax(self.here(), format!("expected a statement, found `{}`", kw.as_str()))
+                    .with_label(format!("`{}` cannot start a statement here", kw.as_str()));
+                d = match kw {
+                    Kw::Such | Kw::That => {
+                        d.with_note("`such that` goes on the line of its `let`: `let R such that …`")
+                    }
+                    _ => d.with_note(BLOCK_NOTE),
+                };
+                Err(self.fail(d))
+            }
+            Some(_) => self.claim(),
+        }
+    }
+
+    fn ident(&mut self) -> PResult<Ident> {
+        match self.peek_kind() {
+            Some(Tok::Name(_)) => {
+                let t = self.bump();
+                let Tok::Name(name) = t.kind else { unreachable!() };
+                Ok(Ident { name, span: t.span })
+            }
+            Some(Tok::Kw(kw)) => {
+                let kw = *kw;
+                Err(self.keyword_as_name(kw))
+            }
+            _ => Err(self.expected("a name")),
+        }
+    }
+
+    /// `symbols a b c` (commas between the names are allowed too).
+    fn symbols(&mut self) -> PResult<StmtKind> {
+        let kw = self.bump();
+        let mut names = Vec::new();
+        while self.peek().is_some() {
+            if !names.is_empty() && self.eat(&Tok::Comma).is_some() && self.peek().is_none() {
+                return Err(self.expected("a name after `,`"));
+            }
+            names.push(self.ident()?);
+        }
+        if names.is_empty() {
+            let what = format!("a name after `{}`", &self.src[kw.span.range()]);
+            return Err(self.expected(&what));
+        }
+        Ok(StmtKind::Symbols(names))
+    }
+
+    /// `let PATTERN = e1 = e2 …` or `let NAME such that LHS = RHS`.
+    fn let_(&mut self) -> PResult<StmtKind> {
+        self.bump();
+        let pattern = self.pattern()?;
+        if self.eat(&Tok::Kw(Kw::Such)).is_some() {
+            if self.eat(&Tok::Kw(Kw::That)).is_none() {
+                return Err(self.expected("`that` after `such`"));
+            }
+            let Pattern::Name(name) = pattern else {
+                let d = syntax(pattern.span(), "`let … such that` defines a single name, not a pattern")
+                    .with_label("write one name here");
+                return Err(self.fail(d));
+            };
+            let lhs = self.expr_top()?;
+            if self.eat(&Tok::Eq).is_none() {
+                return Err(self.expected("`=` in `let … such that lhs = rhs`"));
+            }
+            let rhs = self.expr_top()?;
+            if self.is(&Tok::Eq) {
+                let d =
+                    syntax(self.here(), "`let … such that` takes exactly one `=`").with_label("second `=`");
+                return Err(self.fail(d));
+            }
+            self.expect_end("the end of the statement")?;
+            return Ok(StmtKind::LetSuchThat { name, lhs, rhs });
+        }
+        if self.eat(&Tok::Eq).is_none() {
+            let what = if matches!(pattern, Pattern::Name(_)) {
+                "`=` or `such that` after the name"
+            } else {
+                "`=` after the pattern"
+            };
+            return Err(self.expected(what));
+        }
+        let chain = self.chain()?;
+        Ok(StmtKind::Let { pattern, chain })
+    }
+
+    /// `e1 = e2 = …` to the end of the statement.
+    fn chain(&mut self) -> PResult<Vec<super::ast::Expr>> {
+        let mut chain = vec![self.expr_top()?];
+        while self.eat(&Tok::Eq).is_some() {
+            chain.push(self.expr_top()?);
+        }
+        self.expect_end("`=` or the end of the statement")?;
+        Ok(chain)
+    }
+
+    /// `assume lhs = rhs`, exactly one `=`.
+    fn assume(&mut self) -> PResult<StmtKind> {
+        self.bump();
+        let lhs = self.expr_top()?;
+        if self.eat(&Tok::Eq).is_none() {
+            return Err(self.expected("`=` in `assume lhs = rhs`"));
+        }
+        let rhs = self.expr_top()?;
+        if self.is(&Tok::Eq) {
+            let d = syntax(self.here(), "`assume` takes exactly one `=`: `assume lhs = rhs`")
+                .with_label("second `=`")
+                .with_note("to assume several equalities, write one `assume` line for each");
+            return Err(self.fail(d));
+        }
+        self.expect_end("the end of the statement")?;
+        Ok(StmtKind::Assume { lhs, rhs })
+    }
+
+    /// `e1 = e2 [= e3 …]`.
+    fn claim(&mut self) -> PResult<StmtKind> {
+        let chain = self.chain()?;
+        if chain.len() == 1 {
+            let d = syntax(chain[0].span, "a statement needs `=`: write a claim `a = b`, or `let name = …`")
+                .with_label("an expression on its own says nothing");
+            return Err(self.fail(d));
+        }
+        Ok(StmtKind::Claim(chain))
+    }
+
+    // ---- patterns -----------------------------------------------------------------------
+
+    /// A name, `(p, p)` or `<p p p>` / `⟨p, p, p⟩`.
+    fn pattern(&mut self) -> PResult<Pattern> {
+        use super::lexer::Bracket;
+        match self.peek_kind() {
+            Some(Tok::Name(_) | Tok::Kw(_)) => Ok(Pattern::Name(self.ident()?)),
+            Some(Tok::Open(Bracket::Paren)) => {
+                let open = self.bump();
+                self.enter(open.span)?;
+                let scalar = self.pattern()?;
+                if self.eat(&Tok::Comma).is_none() {
+                    return Err(self.expected("`,` in the quaternion pattern `(s, 𝐯)`"));
+                }
+                let vector = self.pattern()?;
+                let Some(close) = self.eat(&Tok::Close(Bracket::Paren)) else {
+                    if matches!(self.peek_kind(), Some(Tok::Error(_))) {
+                        return Err(Fail);
+                    }
+                    let found = self.describe(self.peek());
+                    let d = syntax(
+                        self.here(),
+                        format!(
+                            "a quaternion pattern `(s, 𝐯)` has exactly two parts: expected `)`, found {found}"
+                        ),
+                    )
+                    .with_label("expected `)`")
+                    .with_note("to split the vector part too, write `(s, <a b c>)`");
+                    return Err(self.fail(d));
+                };
+                self.leave();
+                Ok(Pattern::Quat {
+                    scalar: Box::new(scalar),
+                    vector: Box::new(vector),
+                    span: open.span.to(close),
+                })
+            }
+            Some(Tok::Open(b @ (Bracket::Angle | Bracket::Math))) => {
+                let b = *b;
+                let open = self.bump();
+                self.enter(open.span)?;
+                let mut items = Vec::new();
+                let mut after_comma = false;
+                let close = loop {
+                    if let Some(close) = self.eat(&Tok::Close(b)) {
+                        if after_comma {
+                            self.pos -= 1;
+                            return Err(self.expected("a name after `,`"));
+                        }
+                        if items.is_empty() {
+                            let d = syntax(open.span.to(close), "empty vector pattern")
+                                .with_label("expected names between the brackets");
+                            return Err(self.fail(d));
+                        }
+                        break close;
+                    }
+                    // `<q0q1>` lexes as two names, but reads as one: insist on a separator.
+                    if !items.is_empty() && !after_comma && !self.peek().is_some_and(|t| t.space_before) {
+                        let d = syntax(
+                            self.here(),
+                            "a vector pattern needs its names separated by spaces or commas",
+                        )
+                        .with_label("put a space or a comma before this");
+                        return Err(self.fail(d));
+                    }
+                    items.push(self.pattern()?);
+                    after_comma = self.eat(&Tok::Comma).is_some();
+                };
+                self.leave();
+                Ok(Pattern::Vector { items, span: open.span.to(close) })
+            }
+            _ => Err(self.expected("a name, `(s, 𝐯)` or `⟨a, b, c⟩` after `let`")),
+        }
+    }
 }

@@ -1,0 +1,895 @@
+//! Canonical multivariate polynomials over ℚ: [`Poly`], its ring operations (with the
+//! limit-checked [`Poly::checked_mul`] / [`Poly::checked_pow`] and their [`LimitExceeded`]),
+//! evaluation and substitution, and text rendering in the three [`PolyStyle`]s.
+
+use std::cmp::Ordering;
+use std::fmt;
+use std::ops::{Add, Mul, Neg, Sub};
+
+use super::monomial::{Monomial, Var};
+use super::rational::Rational;
+
+/// A polynomial with rational coefficients, always in canonical form.
+///
+/// Terms are kept sorted by the monomial order, leading term first, with no zero coefficients
+/// and no repeated monomials. Because the form is unique, equality and hashing are structural,
+/// and "is this identity true" is "is this difference `is_zero()`".
+#[derive(Clone, PartialEq, Eq, Hash)]
+pub struct Poly {
+    terms: Vec<(Monomial, Rational)>,
+}
+
+/// Which limit a checked product would break, and by how much; reported to the user.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LimitExceeded {
+    /// The product's total degree would be `needed`; `limit` is the bound in force (never above
+    /// 255, the widest exponent a monomial stores).
+    Degree {
+        /// The bound in force.
+        limit: u32,
+        /// The degree the product would have.
+        needed: u32,
+    },
+    /// Expanding the product would form `needed` term products (an upper bound on its size).
+    Terms {
+        /// The bound in force.
+        limit: usize,
+        /// The number of term products the expansion would form.
+        needed: usize,
+    },
+}
+
+/// How [`Poly::display`] renders coefficients, exponents, signs and products.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PolyStyle {
+    /// `q0^2 + 2*q1*q2 - 1/2*q3 - 1`
+    Ascii,
+    /// `q0² + 2 q1 q2 − (1/2) q3 − 1`
+    Unicode,
+    /// `q_0^{2} + 2 q_1 q_2 - \frac{1}{2} q_3 - 1`
+    Latex,
+}
+
+type Term = (Monomial, Rational);
+
+/// Merges two canonical term lists into `a + b` (or `a − b`).
+pub(crate) fn merge_terms(a: &[Term], b: &[Term], negate_b: bool) -> Vec<Term> {
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].0.cmp(&b[j].0) {
+            Ordering::Greater => {
+                out.push(a[i].clone());
+                i += 1;
+            }
+            Ordering::Less => {
+                let c = if negate_b { -&b[j].1 } else { b[j].1.clone() };
+                out.push((b[j].0.clone(), c));
+                j += 1;
+            }
+            Ordering::Equal => {
+                let c = if negate_b { &a[i].1 - &b[j].1 } else { &a[i].1 + &b[j].1 };
+                if !c.is_zero() {
+                    out.push((a[i].0.clone(), c));
+                }
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    out.extend_from_slice(&a[i..]);
+    if negate_b {
+        out.extend(b[j..].iter().map(|(m, c)| (m.clone(), -c)));
+    } else {
+        out.extend_from_slice(&b[j..]);
+    }
+    out
+}
+
+/// Packs a monomial of total degree ≤ 255 in at most 16 variables into a `u128` whose numeric
+/// order is grevlex and which is additive under multiplication.
+///
+/// Byte `k` holds the partial degree `e0 + … + ek`. With equal total degrees, grevlex compares
+/// the last differing exponent, smaller winning, which is the same as the larger partial sum
+/// just below it winning: a lexicographic comparison of the partial sums from the top byte
+/// down. Partial sums of a product are sums of partial sums and stay ≤ 255, so no byte carries.
+#[inline]
+fn pack(m: &Monomial) -> u128 {
+    let mut bytes = [0u8; 16];
+    let exps = m.exps();
+    let n = exps.len().min(16);
+    bytes[..n].copy_from_slice(&exps[..n]);
+    // Multiplying by 0x0101…01 forms all prefix sums at once; none exceeds 255, so no byte
+    // carries into the next.
+    u128::from_le_bytes(bytes).wrapping_mul(u128::from_le_bytes([1; 16]))
+}
+
+#[inline]
+fn unpack(key: u128) -> Monomial {
+    // Byte k of `key << 8` is the prefix sum below k, never above byte k of `key`: no borrows.
+    Monomial::from_packed(key - (key << 8), (key >> 120) as u32)
+}
+
+/// Puts row `item` at the root of a max-heap of rows ordered by `head` and restores the heap
+/// property. The heap holds row indices rather than keys so that moving entries is cheap.
+#[inline]
+fn sift_down(heap: &mut [u32], head: &[u128], item: u32) {
+    let len = heap.len();
+    let key = head[item as usize];
+    let mut pos = 0;
+    loop {
+        let mut child = 2 * pos + 1;
+        if child >= len {
+            break;
+        }
+        if child + 1 < len && head[heap[child + 1] as usize] > head[heap[child] as usize] {
+            child += 1;
+        }
+        if head[heap[child] as usize] <= key {
+            break;
+        }
+        heap[pos] = heap[child];
+        pos = child;
+    }
+    heap[pos] = item;
+}
+
+impl Poly {
+    /// Wraps terms that are already canonical.
+    pub(crate) fn from_canonical(terms: Vec<Term>) -> Poly {
+        let p = Poly { terms };
+        debug_assert!(p.is_canonical(), "non-canonical terms: {p:?}");
+        p
+    }
+
+    /// 0.
+    pub fn zero() -> Poly {
+        Poly { terms: Vec::new() }
+    }
+
+    /// 1.
+    pub fn one() -> Poly {
+        Poly::constant(Rational::one())
+    }
+
+    /// The constant `c`.
+    pub fn constant(c: Rational) -> Poly {
+        Poly::term(Monomial::one(), c)
+    }
+
+    /// The variable `v`.
+    pub fn var(v: Var) -> Poly {
+        Poly::term(Monomial::var(v), Rational::one())
+    }
+
+    /// The single term `c·m`.
+    pub fn term(m: Monomial, c: Rational) -> Poly {
+        if c.is_zero() { Poly::zero() } else { Poly::from_canonical(vec![(m, c)]) }
+    }
+
+    /// The sum of the given terms, in any order, with repeats and zeros allowed.
+    pub fn from_terms(mut terms: Vec<Term>) -> Poly {
+        terms.sort_by(|a, b| b.0.cmp(&a.0));
+        let mut out: Vec<Term> = Vec::with_capacity(terms.len());
+        for (m, c) in terms {
+            match out.last_mut() {
+                Some((lm, lc)) if *lm == m => *lc += &c,
+                _ => {
+                    if out.last().is_some_and(|(_, lc)| lc.is_zero()) {
+                        out.pop();
+                    }
+                    out.push((m, c));
+                }
+            }
+        }
+        if out.last().is_some_and(|(_, lc)| lc.is_zero()) {
+            out.pop();
+        }
+        Poly::from_canonical(out)
+    }
+
+    /// The terms, leading term first.
+    pub fn terms(&self) -> &[(Monomial, Rational)] {
+        &self.terms
+    }
+
+    /// Number of terms.
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+
+    /// Whether this is 0.
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The value when the polynomial is constant (0 included).
+    pub fn as_constant(&self) -> Option<Rational> {
+        match self.terms.as_slice() {
+            [] => Some(Rational::zero()),
+            [(m, c)] if m.is_one() => Some(c.clone()),
+            _ => None,
+        }
+    }
+
+    /// The leading (largest) monomial and its coefficient; `None` for 0.
+    pub fn leading(&self) -> Option<(&Monomial, &Rational)> {
+        self.terms.first().map(|(m, c)| (m, c))
+    }
+
+    /// Total degree (0 for 0). The order is graded, so it is the leading monomial's degree.
+    pub fn total_degree(&self) -> u32 {
+        self.terms.first().map_or(0, |(m, _)| m.degree())
+    }
+
+    /// The largest exponent of `v`.
+    pub fn degree_in(&self, v: Var) -> u32 {
+        self.terms.iter().map(|(m, _)| u32::from(m.exp(v))).max().unwrap_or(0)
+    }
+
+    /// The variables that occur, sorted and distinct.
+    pub fn vars(&self) -> Vec<Var> {
+        let mut seen: Vec<bool> = Vec::new();
+        for (m, _) in &self.terms {
+            for (v, _) in m.vars() {
+                let i = usize::from(v.0);
+                if seen.len() <= i {
+                    seen.resize(i + 1, false);
+                }
+                seen[i] = true;
+            }
+        }
+        seen.iter().enumerate().filter(|&(_, &s)| s).map(|(i, _)| Var(i as u16)).collect()
+    }
+
+    /// The occurring variable with the largest index.
+    pub fn max_var(&self) -> Option<Var> {
+        self.vars().last().copied()
+    }
+
+    /// Whether the invariants hold: strictly descending monomials, no zero coefficient,
+    /// canonical monomials. Always true; public so that tests can say so.
+    pub fn is_canonical(&self) -> bool {
+        self.terms.iter().all(|(m, c)| !c.is_zero() && m.is_canonical())
+            && self.terms.windows(2).all(|w| w[0].0 > w[1].0)
+    }
+
+    /// self + other.
+    #[allow(clippy::should_implement_trait)] // the operator impls delegate here
+    pub fn add(&self, other: &Poly) -> Poly {
+        Poly::from_canonical(merge_terms(&self.terms, &other.terms, false))
+    }
+
+    /// self − other.
+    #[allow(clippy::should_implement_trait)]
+    pub fn sub(&self, other: &Poly) -> Poly {
+        Poly::from_canonical(merge_terms(&self.terms, &other.terms, true))
+    }
+
+    /// −self.
+    #[allow(clippy::should_implement_trait)]
+    pub fn neg(&self) -> Poly {
+        Poly::from_canonical(self.terms.iter().map(|(m, c)| (m.clone(), -c)).collect())
+    }
+
+    /// c·self.
+    pub fn scale(&self, c: &Rational) -> Poly {
+        if c.is_zero() {
+            return Poly::zero();
+        }
+        Poly::from_canonical(self.terms.iter().map(|(m, k)| (m.clone(), k * c)).collect())
+    }
+
+    /// self divided by its leading coefficient (0 stays 0), the representative of its
+    /// associates that bases and comparisons use.
+    pub fn monic(&self) -> Poly {
+        match self.leading() {
+            None => Poly::zero(),
+            Some((_, c)) if c.is_one() => self.clone(),
+            Some((_, c)) => match c.recip() {
+                Some(r) => self.scale(&r),
+                None => Poly::zero(), // unreachable: coefficients are nonzero
+            },
+        }
+    }
+
+    /// c·m·self.
+    ///
+    /// # Panics
+    ///
+    /// If an exponent would exceed 255 (see [`Monomial::mul`]).
+    pub fn mul_monomial(&self, m: &Monomial, c: &Rational) -> Poly {
+        if c.is_zero() {
+            return Poly::zero();
+        }
+        // Multiplying by a monomial preserves the order, so the result stays sorted.
+        Poly::from_canonical(self.terms.iter().map(|(tm, tc)| (tm.mul(m), tc * c)).collect())
+    }
+
+    /// self · other.
+    ///
+    /// # Panics
+    ///
+    /// If an exponent of the product would exceed 255; bounded callers use
+    /// [`Poly::checked_mul`], which never panics.
+    #[allow(clippy::should_implement_trait)]
+    pub fn mul(&self, other: &Poly) -> Poly {
+        if self.is_zero() || other.is_zero() {
+            return Poly::zero();
+        }
+        if self.len() == 1 {
+            let (m, c) = &self.terms[0];
+            return other.mul_monomial(m, c);
+        }
+        if other.len() == 1 {
+            let (m, c) = &other.terms[0];
+            return self.mul_monomial(m, c);
+        }
+        let width = |p: &Poly| p.terms.iter().map(|(m, _)| m.exps().len()).max();
+        let packable = width(self).max(width(other)).unwrap_or(0) <= 16
+            && self.total_degree() + other.total_degree() <= 255;
+        let p = if packable { self.mul_packed(other) } else { self.mul_generic(other) };
+        debug_assert!(p.is_canonical());
+        p
+    }
+
+    /// Multiplication on packed monomials: the products `a_i·b_j` of row `i` come out in
+    /// descending order, so a heap over the rows (one entry each, keyed by a `u128`) yields
+    /// all products in order without ever storing them, and equal monomials arrive together.
+    /// Keys and coefficients are collected apart and zipped into terms at the end, which
+    /// measured faster than building each term in the loop.
+    fn mul_packed(&self, other: &Poly) -> Poly {
+        let (a, b) =
+            if self.len() <= other.len() { (&self.terms, &other.terms) } else { (&other.terms, &self.terms) };
+        let ka: Vec<u128> = a.iter().map(|(m, _)| pack(m)).collect();
+        let kb: Vec<u128> = b.iter().map(|(m, _)| pack(m)).collect();
+        // Row i's next product is a_i·b_col[i], with key head[i]. The heads a_i·b_0 start out
+        // descending in i, so the identity permutation is already a valid max-heap.
+        let mut head: Vec<u128> = ka.iter().map(|k| k + kb[0]).collect();
+        let mut col: Vec<u32> = vec![0; ka.len()];
+        let mut heap: Vec<u32> = (0..ka.len() as u32).collect();
+        let cap = (a.len() * b.len()).min(1 << 16);
+        let mut keys: Vec<u128> = Vec::with_capacity(cap);
+        let mut coeffs: Vec<Rational> = Vec::with_capacity(cap);
+        let mut cur_key = head[0];
+        let mut cur = Rational::zero();
+        while let Some(&i) = heap.first() {
+            let iu = i as usize;
+            let (key, ju) = (head[iu], col[iu] as usize);
+            let c = &a[iu].1 * &b[ju].1;
+            if key == cur_key {
+                cur += &c;
+            } else {
+                if !cur.is_zero() {
+                    keys.push(cur_key);
+                    coeffs.push(cur);
+                }
+                cur_key = key;
+                cur = c;
+            }
+            let next = if ju + 1 < kb.len() {
+                col[iu] += 1;
+                head[iu] = ka[iu] + kb[ju + 1];
+                i
+            } else {
+                match heap.pop() {
+                    Some(last) if !heap.is_empty() => last,
+                    _ => break,
+                }
+            };
+            sift_down(&mut heap, &head, next);
+        }
+        if !cur.is_zero() {
+            keys.push(cur_key);
+            coeffs.push(cur);
+        }
+        let terms = keys.into_iter().map(unpack).zip(coeffs).collect();
+        Poly { terms }
+    }
+
+    fn mul_generic(&self, other: &Poly) -> Poly {
+        let mut prods: Vec<Term> = Vec::with_capacity(self.len() * other.len());
+        for (ma, ca) in &self.terms {
+            for (mb, cb) in &other.terms {
+                prods.push((ma.mul(mb), ca * cb));
+            }
+        }
+        Poly::from_terms(prods)
+    }
+
+    /// self^e (self^0 = 1).
+    ///
+    /// # Panics
+    ///
+    /// If an exponent of the result would exceed 255; see [`Poly::checked_pow`].
+    pub fn pow(&self, e: u32) -> Poly {
+        if e == 0 {
+            return Poly::one();
+        }
+        if let Some(c) = self.as_constant() {
+            return Poly::constant(c.pow(e));
+        }
+        let mut acc = self.clone();
+        for _ in 1..e {
+            acc = acc.mul(self);
+        }
+        acc
+    }
+
+    /// self · other, refused before any expansion when the product's degree would exceed
+    /// `min(max_degree, 255)` or when it would form more than `max_terms` term products.
+    pub fn checked_mul(
+        &self,
+        other: &Poly,
+        max_degree: u32,
+        max_terms: usize,
+    ) -> Result<Poly, LimitExceeded> {
+        if self.is_zero() || other.is_zero() {
+            return Ok(Poly::zero());
+        }
+        let limit = max_degree.min(255);
+        let needed = self.total_degree().saturating_add(other.total_degree());
+        if needed > limit {
+            return Err(LimitExceeded::Degree { limit, needed });
+        }
+        let needed = self.len().saturating_mul(other.len());
+        if needed > max_terms {
+            return Err(LimitExceeded::Terms { limit: max_terms, needed });
+        }
+        Ok(self.mul(other))
+    }
+
+    /// self^e under the same limits as [`Poly::checked_mul`]: the degree `deg·e` is checked
+    /// first, then the term bound before each multiplication.
+    ///
+    /// A constant is raised directly (its size grows with `e`: callers bound exponents).
+    pub fn checked_pow(&self, e: u32, max_degree: u32, max_terms: usize) -> Result<Poly, LimitExceeded> {
+        if e == 0 {
+            return Ok(Poly::one());
+        }
+        if let Some(c) = self.as_constant() {
+            return Ok(Poly::constant(c.pow(e)));
+        }
+        let limit = max_degree.min(255);
+        let needed = u64::from(self.total_degree()) * u64::from(e);
+        if needed > u64::from(limit) {
+            return Err(LimitExceeded::Degree { limit, needed: u32::try_from(needed).unwrap_or(u32::MAX) });
+        }
+        let mut acc = self.clone();
+        for _ in 1..e {
+            acc = acc.checked_mul(self, max_degree, max_terms)?;
+        }
+        Ok(acc)
+    }
+
+    /// The value at `point`, where `point[i]` is the value of `Var(i)` and variables past the
+    /// end of the slice are 0.
+    pub fn eval(&self, point: &[Rational]) -> Rational {
+        let mut sum = Rational::zero();
+        'terms: for (m, c) in &self.terms {
+            let mut t = c.clone();
+            for (i, &e) in m.exps().iter().enumerate() {
+                if e == 0 {
+                    continue;
+                }
+                match point.get(i) {
+                    Some(x) => t *= &x.pow(u32::from(e)),
+                    None => continue 'terms,
+                }
+            }
+            sum += &t;
+        }
+        sum
+    }
+
+    /// The value at a floating-point `point` (same conventions as [`Poly::eval`]).
+    pub fn eval_f64(&self, point: &[f64]) -> f64 {
+        self.terms
+            .iter()
+            .map(|(m, c)| {
+                m.exps()
+                    .iter()
+                    .enumerate()
+                    .filter(|&(_, &e)| e > 0)
+                    .map(|(i, &e)| point.get(i).map_or(0.0, |x| x.powi(i32::from(e))))
+                    .product::<f64>()
+                    * c.to_f64()
+            })
+            .sum()
+    }
+
+    /// self with `v` replaced by `value`.
+    pub fn substitute(&self, v: Var, value: &Rational) -> Poly {
+        if self.degree_in(v) == 0 {
+            return self.clone();
+        }
+        let terms = self
+            .terms
+            .iter()
+            .map(|(m, c)| match m.exp(v) {
+                0 => (m.clone(), c.clone()),
+                e => (m.with_exp(v, 0), c * &value.pow(u32::from(e))),
+            })
+            .collect();
+        Poly::from_terms(terms)
+    }
+
+    /// `(a, b)` with `self = a·v + b` and neither mentioning `v`, when `self` has degree ≤ 1
+    /// in `v`.
+    pub fn linear_in(&self, v: Var) -> Option<(Poly, Poly)> {
+        let mut coeff = Vec::new();
+        let mut rest = Vec::new();
+        for (m, c) in &self.terms {
+            match m.exp(v) {
+                0 => rest.push((m.clone(), c.clone())),
+                1 => coeff.push((m.with_exp(v, 0), c.clone())),
+                _ => return None,
+            }
+        }
+        // Dividing every monomial by the same `v` keeps their order, so both stay sorted.
+        Some((Poly::from_canonical(coeff), Poly::from_canonical(rest)))
+    }
+
+    /// A renderer in `style`, with `name` giving each variable's (already styled) name.
+    pub fn display<'a>(
+        &'a self,
+        style: PolyStyle,
+        name: &'a dyn Fn(Var) -> String,
+    ) -> impl fmt::Display + 'a {
+        PolyDisplay { poly: self, style, name }
+    }
+}
+
+struct PolyDisplay<'a> {
+    poly: &'a Poly,
+    style: PolyStyle,
+    name: &'a dyn Fn(Var) -> String,
+}
+
+fn superscript(n: u8) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    n.to_string().bytes().map(|b| DIGITS[usize::from(b - b'0')]).collect()
+}
+
+impl PolyDisplay<'_> {
+    /// Writes `|c|` (nonzero); `alone` when no monomial follows it.
+    fn coefficient(&self, f: &mut fmt::Formatter<'_>, c: &Rational, alone: bool) -> fmt::Result {
+        if !alone && c.is_one() {
+            return Ok(());
+        }
+        let (n, d) = c.numer_denom();
+        let frac = d != 1.into();
+        match (self.style, frac) {
+            (PolyStyle::Ascii, _) => write!(f, "{c}")?,
+            (PolyStyle::Unicode, true) if !alone => write!(f, "({c})")?,
+            (PolyStyle::Unicode, _) => write!(f, "{c}")?,
+            (PolyStyle::Latex, true) => write!(f, "\\frac{{{n}}}{{{d}}}")?,
+            (PolyStyle::Latex, false) => write!(f, "{n}")?,
+        }
+        if !alone {
+            f.write_str(if self.style == PolyStyle::Ascii { "*" } else { " " })?;
+        }
+        Ok(())
+    }
+
+    fn monomial(&self, f: &mut fmt::Formatter<'_>, m: &Monomial) -> fmt::Result {
+        for (k, (v, e)) in m.vars().enumerate() {
+            if k > 0 {
+                f.write_str(if self.style == PolyStyle::Ascii { "*" } else { " " })?;
+            }
+            f.write_str(&(self.name)(v))?;
+            if e > 1 {
+                match self.style {
+                    PolyStyle::Ascii => write!(f, "^{e}")?,
+                    PolyStyle::Unicode => f.write_str(&superscript(e))?,
+                    PolyStyle::Latex => write!(f, "^{{{e}}}")?,
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for PolyDisplay<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.poly.is_zero() {
+            return f.write_str("0");
+        }
+        let minus = if self.style == PolyStyle::Unicode { "−" } else { "-" };
+        for (k, (m, c)) in self.poly.terms.iter().enumerate() {
+            let neg = c.is_negative();
+            match (k, neg) {
+                (0, false) => {}
+                (0, true) => f.write_str(minus)?,
+                (_, false) => f.write_str(" + ")?,
+                (_, true) => write!(f, " {minus} ")?,
+            }
+            self.coefficient(f, &c.abs(), m.is_one())?;
+            self.monomial(f, m)?;
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Debug for Poly {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = |v: Var| format!("q{}", v.0);
+        write!(f, "{}", self.display(PolyStyle::Ascii, &name))
+    }
+}
+
+impl Add for &Poly {
+    type Output = Poly;
+    fn add(self, rhs: &Poly) -> Poly {
+        Poly::add(self, rhs)
+    }
+}
+
+impl Sub for &Poly {
+    type Output = Poly;
+    fn sub(self, rhs: &Poly) -> Poly {
+        Poly::sub(self, rhs)
+    }
+}
+
+impl Mul for &Poly {
+    type Output = Poly;
+    fn mul(self, rhs: &Poly) -> Poly {
+        Poly::mul(self, rhs)
+    }
+}
+
+impl Neg for &Poly {
+    type Output = Poly;
+    fn neg(self) -> Poly {
+        Poly::neg(self)
+    }
+}
+
+/// Builds the exponent vector of a packed key for tests of the packing itself.
+#[cfg(test)]
+fn packed_roundtrip(m: &Monomial) -> Monomial {
+    unpack(pack(m))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(i: u16) -> Poly {
+        Poly::var(Var(i))
+    }
+
+    fn c(n: i64, d: i64) -> Poly {
+        Poly::constant(Rational::new(n, d).unwrap())
+    }
+
+    fn r(n: i64, d: i64) -> Rational {
+        Rational::new(n, d).unwrap()
+    }
+
+    fn mono(e: &[u8]) -> Monomial {
+        Monomial::from_exps(e)
+    }
+
+    fn ascii(p: &Poly) -> String {
+        let name = |v: Var| format!("q{}", v.0);
+        p.display(PolyStyle::Ascii, &name).to_string()
+    }
+
+    /// Checks `p` is canonical and prints as `want` (Ascii, names `q0`, `q1`, …).
+    fn check(p: &Poly, want: &str) {
+        assert!(p.is_canonical(), "{want}: not canonical");
+        assert_eq!(ascii(p), want);
+    }
+
+    #[test]
+    fn constructors() {
+        check(&Poly::zero(), "0");
+        check(&Poly::one(), "1");
+        check(&c(-1, 2), "-1/2");
+        check(&Poly::constant(Rational::zero()), "0");
+        check(&q(3), "q3");
+        check(&Poly::term(mono(&[1, 2]), r(3, 1)), "3*q0*q1^2");
+        check(
+            &Poly::from_terms(vec![
+                (mono(&[]), r(-1, 1)),
+                (mono(&[0, 2]), r(1, 1)),
+                (mono(&[2]), r(1, 1)),
+                (mono(&[0, 2]), r(1, 1)),
+                (mono(&[1, 1]), r(0, 1)),
+                (mono(&[0, 0, 1]), r(2, 1)),
+                (mono(&[0, 0, 1]), r(-2, 1)),
+            ]),
+            "q0^2 + 2*q1^2 - 1",
+        );
+        check(&Poly::from_terms(vec![(mono(&[1]), r(1, 1)), (mono(&[1]), r(-1, 1))]), "0");
+    }
+
+    #[test]
+    fn ring_operations() {
+        let x = q(0);
+        let y = q(1);
+        let s = &x + &y;
+        let d = &x - &y;
+        check(&s, "q0 + q1");
+        check(&(&s * &d), "q0^2 - q1^2");
+        check(&(&s * &s), "q0^2 + 2*q0*q1 + q1^2");
+        check(&s.pow(3), "q0^3 + 3*q0^2*q1 + 3*q0*q1^2 + q1^3");
+        check(&s.pow(0), "1");
+        check(&Poly::zero().pow(0), "1");
+        check(&Poly::zero().pow(3), "0");
+        check(&c(2, 3).pow(2), "4/9");
+        check(&(&s - &s), "0");
+        check(&-&d, "-q0 + q1");
+        check(&d.scale(&r(-1, 2)), "-1/2*q0 + 1/2*q1");
+        check(&d.scale(&Rational::zero()), "0");
+        check(&(&d * &Poly::zero()), "0");
+        check(&(&d * &c(3, 1)), "3*q0 - 3*q1");
+        check(&d.scale(&r(3, 1)).monic(), "q0 - q1");
+        check(&Poly::zero().monic(), "0");
+        check(&(&(&c(-2, 1) * &x) + &c(1, 1)).monic(), "q0 - 1/2");
+        check(&d.mul_monomial(&mono(&[0, 0, 1]), &r(2, 1)), "2*q0*q2 - 2*q1*q2");
+        check(&d.mul_monomial(&mono(&[1]), &Rational::zero()), "0");
+        // A product wide enough for the generic path (17 variables).
+        let wide = &q(16) + &x;
+        check(&(&wide * &s), "q0^2 + q0*q1 + q0*q16 + q1*q16");
+        // And one whose degree sum exceeds the packing bound but whose exponents still fit.
+        let big = &Poly::term(mono(&[200]), r(1, 1)) + &c(1, 1);
+        let other = &Poly::term(mono(&[0, 100]), r(1, 1)) + &c(1, 1);
+        check(&(&big * &other), "q0^200*q1^100 + q0^200 + q1^100 + 1");
+    }
+
+    #[test]
+    fn packed_and_generic_agree() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |n: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % n
+        };
+        for _ in 0..50 {
+            let mut gen_poly = || {
+                let terms = (0..1 + next(12))
+                    .map(|_| {
+                        let exps: Vec<u8> = (0..1 + next(16)).map(|_| next(4) as u8).collect();
+                        (Monomial::from_exps(&exps), r(next(7) as i64 - 3, 1 + next(3) as i64))
+                    })
+                    .collect();
+                Poly::from_terms(terms)
+            };
+            let (a, b) = (gen_poly(), gen_poly());
+            if a.len() < 2 || b.len() < 2 {
+                continue;
+            }
+            let packed = a.mul_packed(&b);
+            let generic = a.mul_generic(&b);
+            assert!(packed.is_canonical());
+            assert_eq!(packed, generic);
+        }
+        for e in
+            [&[][..], &[1], &[0, 0, 3], &[255], &[1; 16], &[0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 9]]
+        {
+            assert_eq!(packed_roundtrip(&mono(e)), mono(e));
+        }
+    }
+
+    #[test]
+    fn limits() {
+        let s = &q(0) + &q(1);
+        let cases: &[(u32, u32, usize, Result<&str, LimitExceeded>)] = &[
+            (2, 10, 10, Ok("q0^2 + 2*q0*q1 + q1^2")),
+            (2, 1, 10, Err(LimitExceeded::Degree { limit: 1, needed: 2 })),
+            (2, 10, 3, Err(LimitExceeded::Terms { limit: 3, needed: 4 })),
+            (2, 1000, 10, Ok("q0^2 + 2*q0*q1 + q1^2")),
+            (300, 1000, usize::MAX, Err(LimitExceeded::Degree { limit: 255, needed: 300 })),
+            (u32::MAX, 1000, 10, Err(LimitExceeded::Degree { limit: 255, needed: u32::MAX })),
+            (0, 0, 0, Ok("1")),
+            (3, 10, 4, Err(LimitExceeded::Terms { limit: 4, needed: 6 })),
+            (3, 10, 6, Ok("q0^3 + 3*q0^2*q1 + 3*q0*q1^2 + q1^3")),
+        ];
+        for (e, deg, terms, want) in cases {
+            let got = s.checked_pow(*e, *deg, *terms);
+            match (&got, want) {
+                (Ok(p), Ok(w)) => check(p, w),
+                (Err(g), Err(w)) => assert_eq!(g, w),
+                _ => panic!("{e} {deg} {terms}: got {got:?}, want {want:?}"),
+            }
+        }
+        assert_eq!(s.checked_mul(&s, 1, 100), Err(LimitExceeded::Degree { limit: 1, needed: 2 }));
+        assert_eq!(s.checked_mul(&s, 2, 3), Err(LimitExceeded::Terms { limit: 3, needed: 4 }));
+        assert_eq!(s.checked_mul(&s, 2, 4), Ok(&s * &s));
+        assert_eq!(s.checked_mul(&Poly::zero(), 0, 0), Ok(Poly::zero()));
+        assert_eq!(c(3, 1).checked_pow(5, 0, 0), Ok(c(243, 1)));
+        assert_eq!(Poly::zero().checked_pow(7, 0, 0), Ok(Poly::zero()));
+    }
+
+    #[test]
+    fn queries() {
+        let p = &(&q(0).pow(2) * &q(2)) + &(&q(1).scale(&r(3, 1)) - &c(1, 1));
+        check(&p, "q0^2*q2 + 3*q1 - 1");
+        assert_eq!(p.len(), 3);
+        assert_eq!(p.total_degree(), 3);
+        assert_eq!(Poly::zero().total_degree(), 0);
+        assert_eq!(p.degree_in(Var(0)), 2);
+        assert_eq!(p.degree_in(Var(1)), 1);
+        assert_eq!(p.degree_in(Var(7)), 0);
+        assert_eq!(p.vars(), vec![Var(0), Var(1), Var(2)]);
+        assert_eq!(p.max_var(), Some(Var(2)));
+        assert_eq!(c(5, 1).max_var(), None);
+        assert_eq!(p.leading(), Some((&mono(&[2, 0, 1]), &r(1, 1))));
+        assert_eq!(Poly::zero().leading(), None);
+        assert_eq!(p.as_constant(), None);
+        assert_eq!(Poly::zero().as_constant(), Some(Rational::zero()));
+        assert_eq!(c(-3, 4).as_constant(), Some(r(-3, 4)));
+        assert!(Poly::zero().is_zero() && !Poly::one().is_zero());
+        assert_eq!(p.terms()[1], (mono(&[0, 1]), r(3, 1)));
+    }
+
+    #[test]
+    fn evaluation() {
+        let p = &(&q(0).pow(2) * &q(2)) + &(&q(1).scale(&r(3, 1)) - &c(1, 2));
+        let cases: &[(&[Rational], Rational)] = &[
+            (&[r(1, 1), r(1, 1), r(1, 1)], r(7, 2)),
+            (&[r(2, 1), r(0, 1), r(1, 3)], r(5, 6)),
+            (&[r(1, 2), r(-1, 3)], r(-3, 2)),
+            (&[], r(-1, 2)),
+        ];
+        for (point, want) in cases {
+            assert_eq!(&p.eval(point), want, "{point:?}");
+            let fp: Vec<f64> = point.iter().map(Rational::to_f64).collect();
+            assert!((p.eval_f64(&fp) - want.to_f64()).abs() < 1e-12);
+        }
+        check(&p.substitute(Var(0), &r(2, 1)), "3*q1 + 4*q2 - 1/2");
+        check(&p.substitute(Var(2), &r(0, 1)), "3*q1 - 1/2");
+        check(&p.substitute(Var(5), &r(9, 1)), "q0^2*q2 + 3*q1 - 1/2");
+        check(&(&(&q(0) * &q(1)) + &q(1).pow(2)).substitute(Var(0), &r(-1, 1)), "q1^2 - q1");
+        check(&(&(&q(0) * &q(1)) + &q(1)).substitute(Var(0), &r(-1, 1)), "0");
+    }
+
+    #[test]
+    fn linear_decomposition() {
+        let p = &(&(&q(0) * &q(1)) + &q(1).scale(&r(3, 1))) - &q(2);
+        let (a, b) = p.linear_in(Var(1)).unwrap();
+        check(&a, "q0 + 3");
+        check(&b, "-q2");
+        assert_eq!(&(&a * &q(1)) + &b, p);
+        let (a, b) = p.linear_in(Var(4)).unwrap();
+        check(&a, "0");
+        assert_eq!(b, p);
+        assert_eq!(q(0).pow(2).linear_in(Var(0)), None);
+        let (a, b) = Poly::zero().linear_in(Var(0)).unwrap();
+        assert!(a.is_zero() && b.is_zero());
+    }
+
+    #[test]
+    fn display_styles() {
+        let p = Poly::from_terms(vec![
+            (mono(&[2]), r(1, 1)),
+            (mono(&[0, 1, 1]), r(2, 1)),
+            (mono(&[0, 0, 0, 1]), r(-1, 2)),
+            (mono(&[]), r(-1, 1)),
+        ]);
+        let plain = |v: Var| format!("q{}", v.0);
+        let latex = |v: Var| format!("q_{}", v.0);
+        let cases: &[(&Poly, PolyStyle, &dyn Fn(Var) -> String, &str)] = &[
+            (&p, PolyStyle::Ascii, &plain, "q0^2 + 2*q1*q2 - 1/2*q3 - 1"),
+            (&p, PolyStyle::Unicode, &plain, "q0² + 2 q1 q2 − (1/2) q3 − 1"),
+            (&p, PolyStyle::Latex, &latex, "q_0^{2} + 2 q_1 q_2 - \\frac{1}{2} q_3 - 1"),
+            (&Poly::zero(), PolyStyle::Unicode, &plain, "0"),
+            (&Poly::zero(), PolyStyle::Latex, &latex, "0"),
+            (&c(-1, 1), PolyStyle::Ascii, &plain, "-1"),
+            (&c(-3, 2), PolyStyle::Unicode, &plain, "−3/2"),
+            (&c(3, 2), PolyStyle::Latex, &latex, "\\frac{3}{2}"),
+            (&-&q(0).pow(12), PolyStyle::Unicode, &plain, "−q0¹²"),
+            (&-&q(0).pow(12), PolyStyle::Latex, &latex, "-q_0^{12}"),
+            (&(&q(0) - &c(1, 2)), PolyStyle::Unicode, &plain, "q0 − 1/2"),
+            (&q(1).scale(&r(-7, 3)), PolyStyle::Ascii, &plain, "-7/3*q1"),
+        ];
+        for (poly, style, name, want) in cases {
+            assert_eq!(poly.display(*style, *name).to_string(), *want);
+        }
+        assert_eq!(format!("{p:?}"), "q0^2 + 2*q1*q2 - 1/2*q3 - 1");
+    }
+}

@@ -1,0 +1,5 @@
+//! Verified polynomials → straight-line code → Rust tokens.
+
+pub mod build;
+pub mod emit;
+pub mod slp;

@@ -1,0 +1,814 @@
+//! The kernel macro's whole job, as a function that tests can call without a compiler:
+//! macro arguments + a function signature → a verified, optimised Rust function, or errors on the
+//! offending tokens.
+//!
+//! ```text
+//! #[kernel(claim = "(A.38)", form = "unit")]      ─▶ replay the derivation, find (A.38), check it
+//! pub fn rot<T: Real>(q: [T; 4]) -> [[T; 3]; 3];   ─▶ its lhs entries; the form: reduce under (A.4)
+//!                                                   ─▶ straight-line program, re-checked exactly
+//!                                                   ─▶ `#[doc] #[inline] pub fn rot… { let … }`
+//! ```
+//!
+//! It never panics: every failure is a `syn::Error` on a span of the user's tokens, and the
+//! macro then emits the signature with an `unreachable!()` body so that one error is all the user
+//! sees.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use proc_macro2::{Span, TokenStream};
+use quote::{ToTokens, quote};
+use syn::parse::{Parse, ParseStream};
+use syn::spanned::Spanned;
+
+use crate::algebra::{Budget, GroebnerBasis, Poly, PolyStyle, Var};
+use crate::check::{Checker, Verdict, show};
+use crate::codegen::build;
+use crate::codegen::emit::{self, Output, Scalar};
+use crate::codegen::slp::{OpCount, SNode, Slp};
+use crate::limits::Limits;
+use crate::replay::{Replay, replay};
+use crate::report::{paren_labels, verdict_word};
+use crate::value::{Bounds, Shape, Value};
+
+/// Which form of the verified entries the kernel computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    /// The entries as verified: for (A.38), |q|²·R for any q.
+    Homogeneous,
+    /// Reduced modulo the unit-norm hypothesis on the inputs: valid for unit q only.
+    Unit,
+    /// Divided by |q|² of the first quaternion input: a rotation for any q ≠ 0.
+    Normalised,
+}
+
+impl Form {
+    fn parse(s: &str) -> Option<Form> {
+        match s {
+            "homogeneous" => Some(Form::Homogeneous),
+            "unit" => Some(Form::Unit),
+            "normalised" | "normalized" => Some(Form::Normalised),
+            _ => None,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Form::Homogeneous => "homogeneous",
+            Form::Unit => "unit",
+            Form::Normalised => "normalised",
+        }
+    }
+}
+
+/// The macro's arguments: `claim = "(A.38)"`, optionally `derivation = "path"`, `form = "unit"`,
+/// `layout = "column-major"`, `real = path::Trait`, `limits(max_terms = 10)`.
+pub struct KernelArgs {
+    pub derivation: Option<syn::LitStr>,
+    pub claim: Option<syn::LitStr>,
+    pub form: Option<syn::LitStr>,
+    pub layout: Option<syn::LitStr>,
+    pub real: Option<syn::Path>,
+    pub limits: Vec<(syn::Ident, syn::LitInt)>,
+}
+
+impl Parse for KernelArgs {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let mut args = KernelArgs {
+            derivation: None,
+            claim: None,
+            form: None,
+            layout: None,
+            real: None,
+            limits: Vec::new(),
+        };
+        while !input.is_empty() {
+            let key: syn::Ident = input.parse()?;
+            let name = key.to_string();
+            if name == "limits" {
+                let content;
+                syn::parenthesized!(content in input);
+                while !content.is_empty() {
+                    let k: syn::Ident = content.parse()?;
+                    content.parse::<syn::Token![=]>()?;
+                    let v: syn::LitInt = content.parse()?;
+                    args.limits.push((k, v));
+                    if !content.is_empty() {
+                        content.parse::<syn::Token![,]>()?;
+                    }
+                }
+            } else {
+                input.parse::<syn::Token![=]>()?;
+                let slot = match name.as_str() {
+                    "derivation" => &mut args.derivation,
+                    "claim" => &mut args.claim,
+                    "form" => &mut args.form,
+                    "layout" => &mut args.layout,
+                    "real" => {
+                        args.real = Some(input.parse()?);
+                        if !input.is_empty() {
+                            input.parse::<syn::Token![,]>()?;
+                        }
+                        continue;
+                    }
+                    _ => {
+                        return Err(syn::Error::new(
+                            key.span(),
+                            format!(
+                                "unknown argument `{name}`; the arguments are claim, derivation, form, layout, real, limits(…)"
+                            ),
+                        ));
+                    }
+                };
+                if slot.is_some() {
+                    return Err(syn::Error::new(key.span(), format!("`{name}` is given twice")));
+                }
+                *slot = Some(input.parse()?);
+            }
+            if !input.is_empty() {
+                input.parse::<syn::Token![,]>()?;
+            }
+        }
+        Ok(args)
+    }
+}
+
+/// A generated kernel and what was verified for it.
+pub struct Kernel {
+    /// The complete function item, docs included.
+    pub item: TokenStream,
+    pub ops: OpCount,
+    pub form: Form,
+    pub claim: String,
+    pub derivation: String,
+    /// Hypotheses the kernel's form relies on (labels).
+    pub hypotheses: Vec<String>,
+}
+
+/// The macro entry point: errors become `compile_error!` plus a fallback function.
+pub fn expand(args: TokenStream, item: TokenStream) -> TokenStream {
+    let base = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from);
+    let sig_fallback = syn::parse2::<syn::ForeignItemFn>(item.clone()).ok();
+    match generate(args, item, base.as_deref()) {
+        Ok(k) => k.item,
+        Err(e) => {
+            let err = e.error.into_compile_error();
+            let track = e.track.map(track_file);
+            match sig_fallback {
+                Some(f) => {
+                    let (attrs, vis, sig) = (&f.attrs, &f.vis, &f.sig);
+                    quote! {
+                        #err
+                        #(#attrs)*
+                        #[allow(unused_variables)]
+                        #vis #sig {
+                            #track
+                            ::core::unreachable!()
+                        }
+                    }
+                }
+                None => err,
+            }
+        }
+    }
+}
+
+/// An error with, where known, the derivation file to watch so fixing it triggers a rebuild.
+pub struct KernelError {
+    pub error: syn::Error,
+    pub track: Option<PathBuf>,
+}
+
+impl From<syn::Error> for KernelError {
+    fn from(error: syn::Error) -> Self {
+        KernelError { error, track: None }
+    }
+}
+
+fn track_file(p: PathBuf) -> TokenStream {
+    let s = p.display().to_string();
+    quote!(
+        const _: &[u8] = ::core::include_bytes!(#s);
+    )
+}
+
+thread_local! {
+    /// Replays by (file name, source, limits): several kernels from one file replay it once per
+    /// compilation.
+    static REPLAYS: RefCell<HashMap<(String, String, String), Rc<RefCell<Replay>>>> = RefCell::new(HashMap::new());
+}
+
+fn cached_replay(name: &str, source: &str, limits: &Limits) -> Rc<RefCell<Replay>> {
+    let key = (name.to_string(), source.to_string(), format!("{limits:?}"));
+    REPLAYS.with(|c| {
+        c.borrow_mut()
+            .entry(key)
+            .or_insert_with(|| Rc::new(RefCell::new(replay(name, source, limits))))
+            .clone()
+    })
+}
+
+/// Parameters of the signature, bound to the derivation's symbols.
+struct Input {
+    ident: syn::Ident,
+    vars: Vec<Var>,
+    shape: Shape,
+}
+
+/// Generates the kernel, or the first error on the user's tokens.
+pub fn generate(
+    args: TokenStream,
+    item: TokenStream,
+    base_dir: Option<&Path>,
+) -> Result<Kernel, KernelError> {
+    let args: KernelArgs = syn::parse2(args)?;
+    let func: syn::ForeignItemFn = syn::parse2(item.clone()).map_err(|e| {
+        if syn::parse2::<syn::ItemFn>(item.clone()).is_ok() {
+            syn::Error::new(
+                item.span(),
+                "write only the signature, ending in `;`: the macro generates the body from the derivation",
+            )
+        } else {
+            syn::Error::new(
+                e.span(),
+                format!(
+                    "expected a function signature such as `pub fn rot(q: [f64; 4]) -> [[f64; 3]; 3];`: {e}"
+                ),
+            )
+        }
+    })?;
+    let Some(claim_lit) = &args.claim else {
+        return Err(syn::Error::new(
+            Span::call_site(),
+            "missing `claim = \"(A.38)\"`: the label of the verified claim to build from",
+        )
+        .into());
+    };
+    let mut limits = Limits::default();
+    for (k, v) in &args.limits {
+        let value: u64 = v.base10_parse()?;
+        limits.set(&k.to_string(), value).map_err(|m| syn::Error::new(k.span(), m))?;
+    }
+    let form = match &args.form {
+        None => Form::Homogeneous,
+        Some(f) => Form::parse(&f.value()).ok_or_else(|| {
+            syn::Error::new(
+                f.span(),
+                format!(
+                    "unknown form \"{}\"; the forms are \"homogeneous\", \"unit\" and \"normalised\"",
+                    f.value()
+                ),
+            )
+        })?,
+    };
+
+    // The derivation.
+    let (name, source, track) = match &args.derivation {
+        None => (crate::ANNEX_A_NAME.to_string(), crate::ANNEX_A.to_string(), None),
+        Some(lit) => {
+            let rel = PathBuf::from(lit.value());
+            let path = match base_dir {
+                Some(b) if rel.is_relative() => b.join(&rel),
+                _ => rel.clone(),
+            };
+            let text = crate::read_source(&path, &limits).map_err(|m| {
+                syn::Error::new(lit.span(), format!("{m} (paths are relative to the crate's Cargo.toml)"))
+            })?;
+            (rel.display().to_string(), text, Some(path))
+        }
+    };
+    let err_at =
+        |span: Span, msg: String| KernelError { error: syn::Error::new(span, msg), track: track.clone() };
+    let derivation_span = args.derivation.as_ref().map_or(claim_lit.span(), |d| d.span());
+
+    let shared = cached_replay(&name, &source, &limits);
+    let mut r = shared.borrow_mut();
+    let errors: Vec<_> = r.diagnostics.iter().filter(|d| d.is_error()).cloned().collect();
+    if !errors.is_empty() {
+        let rendered = crate::diag::render(&r.file_name, &r.source, &errors);
+        return Err(err_at(
+            derivation_span,
+            format!(
+                "the derivation `{}` has {} error{}:\n{rendered}",
+                name,
+                errors.len(),
+                if errors.len() == 1 { "" } else { "s" }
+            ),
+        ));
+    }
+
+    // The claim.
+    let label = claim_lit.value().trim().trim_start_matches('(').trim_end_matches(')').to_string();
+    let Some(item_ix) = r.items.iter().position(|i| i.label.as_deref() == Some(label.as_str())) else {
+        let mut labels: Vec<String> = r.items.iter().filter_map(|i| i.label.clone()).collect();
+        labels.dedup();
+        let close: Vec<String> = labels
+            .iter()
+            .filter(|l| l.split('.').next() == label.split('.').next())
+            .take(6)
+            .map(|l| format!("({l})"))
+            .collect();
+        return Err(err_at(
+            claim_lit.span(),
+            format!(
+                "`{}` has no claim labelled ({label}){}",
+                name,
+                if close.is_empty() {
+                    String::new()
+                } else {
+                    format!("; labels there include {}", close.join(", "))
+                }
+            ),
+        ));
+    };
+    let it = &r.items[item_ix];
+    let Some(link) = it.links.first() else {
+        return Err(err_at(
+            claim_lit.span(),
+            format!("({label}) in `{name}` states no equation to build from"),
+        ));
+    };
+    if let Some(bad) = it.links.iter().find(|l| !l.verdict.holds()) {
+        let detail = match &bad.verdict {
+            Verdict::Fails(f) => format!(
+                "{}: lhs − rhs = {}; counterexample {}",
+                f.entry,
+                show(&f.residual, PolyStyle::Unicode, &r.vars),
+                crate::replay::show_point(&f.point, &r.vars)
+            ),
+            Verdict::Undecided(why) => why.clone(),
+            _ => String::new(),
+        };
+        let (line, _) = bad.lhs_span.line_col(&r.source);
+        return Err(err_at(
+            claim_lit.span(),
+            format!(
+                "({label}) does not hold ({name}:{line}), so no kernel is generated: {} — {detail}",
+                verdict_word(&bad.verdict)
+            ),
+        ));
+    }
+    let claim_verdict = link.verdict.clone();
+    let lhs_text = r.text(link.lhs_span).to_string();
+    let Some((value, _)) = link.values.clone() else {
+        return Err(err_at(claim_lit.span(), format!("({label}) has no value to build from")));
+    };
+
+    // Inputs from the signature.
+    let sig = &func.sig;
+    let mut inputs: Vec<Input> = Vec::new();
+    let mut element: Option<syn::Type> = None;
+    for arg in &sig.inputs {
+        let syn::FnArg::Typed(pt) = arg else {
+            return Err(err_at(arg.span(), "a kernel is a free function: no `self`".to_string()));
+        };
+        let syn::Pat::Ident(pi) = &*pt.pat else {
+            return Err(err_at(
+                pt.pat.span(),
+                "parameters must be plain names of objects of the derivation".to_string(),
+            ));
+        };
+        let (n, elem) = array_of(&pt.ty).ok_or_else(|| {
+            err_at(
+                pt.ty.span(),
+                "parameter types are `[T; 4]` (a quaternion), `[T; 3]` (a vector) or `T` (a scalar)"
+                    .to_string(),
+            )
+        })?;
+        match &element {
+            None => element = Some(elem.clone()),
+            Some(e) if e.to_token_stream().to_string() != elem.to_token_stream().to_string() => {
+                return Err(err_at(
+                    pt.ty.span(),
+                    "all parameters and the result must have one element type".to_string(),
+                ));
+            }
+            _ => {}
+        }
+        let pname = pi.ident.to_string();
+        let vars = r.symbols_of(&pname).ok_or_else(|| {
+            err_at(
+                pi.ident.span(),
+                format!("`{pname}` is not an object of `{name}` made of distinct symbols (such as q = (q0, ⟨q1 q2 q3⟩))"),
+            )
+        })?;
+        let shape = match vars.len() {
+            1 => Shape::Scalar,
+            3 => Shape::Vector,
+            4 => Shape::Quaternion,
+            _ => return Err(err_at(pi.ident.span(), format!("`{pname}` has {} components", vars.len()))),
+        };
+        let expected = shape.len();
+        if n.unwrap_or(1) != expected {
+            return Err(err_at(
+                pt.ty.span(),
+                format!(
+                    "`{pname}` is {} of the derivation, so its type is {}",
+                    shape.article(),
+                    if expected == 1 { "`T`".to_string() } else { format!("`[T; {expected}]`") }
+                ),
+            ));
+        }
+        inputs.push(Input { ident: pi.ident.clone(), vars, shape });
+    }
+    let ret = match &sig.output {
+        syn::ReturnType::Type(_, t) => (**t).clone(),
+        syn::ReturnType::Default => {
+            return Err(err_at(
+                sig.span(),
+                "the kernel returns its result: add `-> [[T; 3]; 3]` or the like".to_string(),
+            ));
+        }
+    };
+    let element = match element {
+        Some(e) => e,
+        None => return Err(err_at(sig.inputs.span(), "a kernel takes at least one parameter".to_string())),
+    };
+    let scalar = scalar_kind(&element, sig, args.real.clone()).map_err(|m| err_at(element.span(), m))?;
+
+    // The form.
+    let bounds = Bounds { max_degree: limits.max_degree.min(255), max_terms: limits.max_terms };
+    let input_vars: Vec<Var> = inputs.iter().flat_map(|i| i.vars.clone()).collect();
+    let on_inputs: Vec<usize> = r
+        .hypotheses()
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| h.generators.iter().all(|g| g.vars().iter().all(|v| input_vars.contains(v))))
+        .map(|(i, _)| i)
+        .collect();
+    let form_span = args.form.as_ref().map_or(claim_lit.span(), |f| f.span());
+    let quat = inputs.iter().find(|i| i.shape == Shape::Quaternion);
+    let (entries, hypotheses): (Value, Vec<String>) = match form {
+        Form::Homogeneous => ((*value).clone(), claim_verdict.hypotheses().to_vec()),
+        Form::Unit => {
+            if on_inputs.is_empty() {
+                return Err(err_at(
+                    form_span,
+                    format!(
+                        "form \"unit\" reduces the entries modulo a hypothesis on the inputs ({}), such as the unit norm (A.4), but `{name}` declares none",
+                        input_vars.iter().map(|v| r.var_name(*v).to_string()).collect::<Vec<_>>().join(", ")
+                    ),
+                ));
+            }
+            let gens: Vec<Poly> =
+                on_inputs.iter().flat_map(|&i| r.hypotheses()[i].generators.clone()).collect();
+            let mut budget = Budget { steps_left: limits.max_groebner_steps };
+            let basis = GroebnerBasis::new(&gens, &mut budget).map_err(|e| {
+                err_at(
+                    form_span,
+                    format!(
+                        "the reduction exceeded its budget of {} steps (limit `max_groebner_steps`)",
+                        e.steps
+                    ),
+                )
+            })?;
+            let num = value.num.iter().map(|p| basis.reduce(p)).collect();
+            let unit = Value { shape: value.shape, num, den: value.den.clone() };
+            // The unit form is checked against the verified entries, not taken on trust.
+            let verdict = check_pair(&r, &on_inputs, &value, &unit, bounds);
+            if !verdict.holds() {
+                return Err(err_at(
+                    form_span,
+                    format!("internal error: the unit form does not verify: {}", verdict_word(&verdict)),
+                ));
+            }
+            let mut h = claim_verdict.hypotheses().to_vec();
+            for x in verdict.hypotheses() {
+                if !h.contains(x) {
+                    h.push(x.clone());
+                }
+            }
+            (unit, h)
+        }
+        Form::Normalised => {
+            let Some(q) = quat else {
+                return Err(err_at(
+                    form_span,
+                    "form \"normalised\" divides by |q|² of a quaternion parameter, and there is none"
+                        .to_string(),
+                ));
+            };
+            let n2 = q.vars.iter().fold(Poly::zero(), |acc, v| acc.add(&Poly::var(*v).mul(&Poly::var(*v))));
+            let normalised = value
+                .div(&Value::scalar(n2.clone()), bounds)
+                .map_err(|e| err_at(form_span, format!("{e:?}")))?;
+            // normalised · |q|² must be the verified entries, identically.
+            let back = normalised
+                .scale(&Value::scalar(n2), bounds)
+                .map_err(|e| err_at(form_span, format!("{e:?}")))?;
+            let residual = back.residual(&value, bounds).map_err(|e| err_at(form_span, format!("{e:?}")))?;
+            if !residual.iter().all(Poly::is_zero) {
+                return Err(err_at(
+                    form_span,
+                    "internal error: the normalised form does not verify".to_string(),
+                ));
+            }
+            (normalised, claim_verdict.hypotheses().to_vec())
+        }
+    };
+
+    // Output layout.
+    let output = output_kind(&ret, entries.shape, args.layout.as_ref()).map_err(|(s, m)| err_at(s, m))?;
+    for p in entries.num.iter().chain([&entries.den]) {
+        if let Some(v) = p.vars().into_iter().find(|v| !input_vars.contains(v)) {
+            return Err(err_at(
+                sig.inputs.span(),
+                format!("({label}) depends on `{}`, which no parameter provides", r.var_name(v)),
+            ));
+        }
+    }
+
+    // Straight-line program, then an exact re-check that it computes the verified entries.
+    let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
+    let slp = build::build(&named, &entries.num, &entries.den).map_err(|m| err_at(sig.span(), m))?;
+    verify_program(&slp, &named, &entries).map_err(|m| err_at(sig.span(), format!("internal error: {m}")))?;
+    let ops = slp.op_count();
+
+    // Tokens.
+    let locals: Vec<syn::Ident> = named.iter().map(|(_, n)| emit::input_ident(n)).collect();
+    let mut k = 0;
+    let mut bind = Vec::new();
+    for inp in &inputs {
+        let id = &inp.ident;
+        let names = &locals[k..k + inp.vars.len()];
+        k += inp.vars.len();
+        bind.push(if inp.shape == Shape::Scalar {
+            quote!(let #(#names)* = #id;)
+        } else {
+            quote!(let [#(#names),*] = #id;)
+        });
+    }
+    let body = emit::body(&slp, &locals, &scalar, &output);
+    let docs = doc_lines(&DocFacts {
+        derivation: &name,
+        label: &label,
+        lhs: &lhs_text,
+        form,
+        verdict: &claim_verdict,
+        hypotheses: &hypotheses,
+        inputs: &inputs,
+        r: &r,
+        output: &output,
+        shape: entries.shape,
+        ops,
+    });
+    let track = track.map(track_file);
+    let (attrs, vis) = (&func.attrs, &func.vis);
+    let item = quote! {
+        #(#attrs)*
+        #(#[doc = #docs])*
+        #[inline]
+        #[allow(clippy::all)]
+        #vis #sig {
+            #track
+            #(#bind)*
+            #body
+        }
+    };
+    Ok(Kernel { item, ops, form, claim: label, derivation: name, hypotheses })
+}
+
+/// `lhs = rhs` under the given hypotheses only.
+fn check_pair(r: &Replay, hyps: &[usize], lhs: &Value, rhs: &Value, bounds: Bounds) -> Verdict {
+    let mut checker = Checker::new(r.limits().max_groebner_steps, r.vars.len());
+    for &i in hyps {
+        checker.assume(r.hypotheses()[i].clone());
+    }
+    match lhs.residual(rhs, bounds) {
+        Ok(res) => checker.check(lhs, rhs, &res),
+        Err(e) => Verdict::Undecided(format!("{e:?}")),
+    }
+}
+
+/// `[T; n]` → (Some(n), T); a plain type → (None, it).
+fn array_of(ty: &syn::Type) -> Option<(Option<usize>, syn::Type)> {
+    match ty {
+        syn::Type::Array(a) => {
+            let n: usize = match &a.len {
+                syn::Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(i), .. }) => i.base10_parse().ok()?,
+                _ => return None,
+            };
+            Some((Some(n), (*a.elem).clone()))
+        }
+        syn::Type::Path(_) => Some((None, ty.clone())),
+        _ => None,
+    }
+}
+
+fn scalar_kind(elem: &syn::Type, sig: &syn::Signature, real: Option<syn::Path>) -> Result<Scalar, String> {
+    let syn::Type::Path(p) = elem else {
+        return Err("the element type must be f32, f64 or a type parameter".into());
+    };
+    let Some(id) = p.path.get_ident() else {
+        return Err("the element type must be f32, f64 or a type parameter".into());
+    };
+    if id == "f32" || id == "f64" {
+        return Ok(Scalar::Float(id.clone()));
+    }
+    let is_param = sig.generics.type_params().any(|t| &t.ident == id);
+    if !is_param {
+        return Err(format!("`{id}` is neither f32, f64 nor a type parameter of the function"));
+    }
+    Ok(Scalar::Generic { ty: id.clone(), real: real.unwrap_or_else(|| syn::parse_quote!(::versor::Real)) })
+}
+
+fn output_kind(
+    ret: &syn::Type,
+    shape: Shape,
+    layout: Option<&syn::LitStr>,
+) -> Result<Output, (Span, String)> {
+    let want = match shape {
+        Shape::Matrix => "`[[T; 3]; 3]` (rows) or `[T; 9]`",
+        Shape::Vector | Shape::Row => "`[T; 3]`",
+        Shape::Quaternion => "`[T; 4]`",
+        Shape::Scalar => "`T`",
+    };
+    let bad =
+        || (ret.span(), format!("the claim's value is {}, so the return type is {want}", shape.article()));
+    let column_major = match layout {
+        None => false,
+        Some(l) => match l.value().as_str() {
+            "row-major" => false,
+            "column-major" => true,
+            v => {
+                return Err((
+                    l.span(),
+                    format!("unknown layout \"{v}\"; the layouts are \"row-major\" and \"column-major\""),
+                ));
+            }
+        },
+    };
+    let (n, elem) = array_of(ret).ok_or_else(bad)?;
+    let nested = matches!(&elem, syn::Type::Array(_));
+    match (shape, n, nested) {
+        (Shape::Scalar, None, _) => Ok(Output::Scalar),
+        (Shape::Matrix, Some(3), true) => {
+            if let Some(l) = layout.filter(|_| column_major) {
+                return Err((
+                    l.span(),
+                    "`[[T; 3]; 3]` is rows; use `[T; 9]` for a column-major layout".to_string(),
+                ));
+            }
+            match array_of(&elem) {
+                Some((Some(3), _)) => Ok(Output::Rows),
+                _ => Err(bad()),
+            }
+        }
+        (Shape::Matrix, Some(9), false) => Ok(Output::Flat(if column_major {
+            (0..9).map(|i| (i % 3) * 3 + i / 3).collect()
+        } else {
+            (0..9).collect()
+        })),
+        (s, Some(n), false) if s != Shape::Matrix && s != Shape::Scalar && n == s.len() => {
+            Ok(Output::Flat((0..n).collect()))
+        }
+        _ => Err(bad()),
+    }
+}
+
+/// Evaluates the program over exact rational functions and compares with the entries.
+fn verify_program(slp: &Slp, inputs: &[(Var, String)], entries: &Value) -> Result<(), String> {
+    let mut vals: Vec<(Poly, Poly)> = Vec::with_capacity(slp.nodes().len());
+    for n in slp.nodes() {
+        let get = |id: crate::codegen::slp::NodeId| vals[id.0 as usize].clone();
+        let v = match n {
+            SNode::Input(i) => (Poly::var(inputs[*i].0), Poly::one()),
+            SNode::Const(c) => (Poly::constant(c.clone()), Poly::one()),
+            SNode::Add(a, b) | SNode::Sub(a, b) => {
+                let ((an, ad), (bn, bd)) = (get(*a), get(*b));
+                let (an, bn, d) =
+                    if ad == bd { (an, bn, ad) } else { (an.mul(&bd), bn.mul(&ad), ad.mul(&bd)) };
+                (if matches!(n, SNode::Add(..)) { an.add(&bn) } else { an.sub(&bn) }, d)
+            }
+            SNode::Mul(a, b) => {
+                let ((an, ad), (bn, bd)) = (get(*a), get(*b));
+                (an.mul(&bn), ad.mul(&bd))
+            }
+            SNode::Div(a, b) => {
+                let ((an, ad), (bn, bd)) = (get(*a), get(*b));
+                (an.mul(&bd), ad.mul(&bn))
+            }
+            SNode::Neg(a) => {
+                let (an, ad) = get(*a);
+                (an.neg(), ad)
+            }
+        };
+        vals.push(v);
+    }
+    for (k, o) in slp.outputs.iter().enumerate() {
+        let (n, d) = &vals[o.0 as usize];
+        if n.mul(&entries.den) != entries.num[k].mul(d) {
+            return Err(format!(
+                "the generated program differs from the verified {}",
+                entries.shape.entry_name(k)
+            ));
+        }
+    }
+    Ok(())
+}
+
+struct DocFacts<'a> {
+    derivation: &'a str,
+    label: &'a str,
+    lhs: &'a str,
+    form: Form,
+    verdict: &'a Verdict,
+    hypotheses: &'a [String],
+    inputs: &'a [Input],
+    r: &'a Replay,
+    output: &'a Output,
+    shape: Shape,
+    ops: OpCount,
+}
+
+/// The generated doc comment: what it computes, from what it was verified, its conventions.
+fn doc_lines(f: &DocFacts) -> Vec<String> {
+    let mut d = Vec::new();
+    if !d.is_empty() {
+        d.push(String::new());
+    }
+    let what = match f.form {
+        Form::Homogeneous => format!("`{}` of ({}) as verified, for any input", f.lhs, f.label),
+        Form::Unit => format!(
+            "`{}` of ({}) reduced modulo {}: equal to it only where {} hold{}",
+            f.lhs,
+            f.label,
+            paren_labels(f.hypotheses),
+            paren_labels(f.hypotheses),
+            if f.hypotheses.len() == 1 { "s" } else { "" }
+        ),
+        Form::Normalised => format!("`{}` of ({}) divided by |q|²: defined for q ≠ 0", f.lhs, f.label),
+    };
+    d.push(format!(" Generated by versor: computes {what}."));
+    d.push(String::new());
+    d.push(format!(
+        " Verified at compile time from `{}`: ({}) {}; form `{}`{}.",
+        f.derivation,
+        f.label,
+        verdict_word(f.verdict),
+        f.form.name(),
+        if f.hypotheses.is_empty() {
+            String::new()
+        } else {
+            format!(", relying on {}", paren_labels(f.hypotheses))
+        }
+    ));
+    for inp in f.inputs {
+        let comps: Vec<&str> = inp.vars.iter().map(|v| f.r.var_name(*v)).collect();
+        d.push(format!(
+            " Input `{}`: [{}] ({}{}).",
+            inp.ident,
+            comps.join(", "),
+            inp.shape,
+            if inp.shape == Shape::Quaternion { ", scalar first; products are Hamilton's" } else { "" }
+        ));
+    }
+    let layout = match (f.output, f.shape) {
+        (Output::Rows, _) => "rows: `m[i][j]` is entry (i+1, j+1)".to_string(),
+        (Output::Flat(o), Shape::Matrix) if o[1] == 3 => {
+            "column-major: `m[3*j + i]` is entry (i+1, j+1)".to_string()
+        }
+        (Output::Flat(_), Shape::Matrix) => "row-major: `m[3*i + j]` is entry (i+1, j+1)".to_string(),
+        _ => format!("{}", f.shape),
+    };
+    d.push(format!(" Output: {layout}."));
+    d.push(format!(" Cost: {}.", f.ops));
+    d
+}
+
+/// The kernels declared in a Rust source file (items under `#[kernel(…)]`, `#[crate::kernel(…)]`
+/// or `#[versor::kernel(…)]`), generated exactly as the macro generates them.
+pub fn kernels_in(
+    source: &str,
+    base_dir: Option<&Path>,
+) -> Result<Vec<Result<Kernel, KernelError>>, syn::Error> {
+    let file = syn::parse_file(source)?;
+    let mut out = Vec::new();
+    for item in file.items {
+        let tokens = match item {
+            syn::Item::Verbatim(t) => t,
+            other => other.into_token_stream(),
+        };
+        let Ok(mut f) = syn::parse2::<syn::ForeignItemFn>(tokens) else { continue };
+        let Some(pos) =
+            f.attrs.iter().position(|a| a.path().segments.last().is_some_and(|s| s.ident == "kernel"))
+        else {
+            continue;
+        };
+        let attr = f.attrs.remove(pos);
+        let args = match &attr.meta {
+            syn::Meta::List(l) => l.tokens.clone(),
+            _ => TokenStream::new(),
+        };
+        out.push(generate(args, f.into_token_stream(), base_dir));
+    }
+    Ok(out)
+}
+
+/// A generated item as formatted Rust (prettyplease), as `versor emit` prints it.
+pub fn pretty(item: &TokenStream) -> Result<String, syn::Error> {
+    let file: syn::File = syn::parse2(item.clone())?;
+    Ok(prettyplease::unparse(&file))
+}

@@ -1,0 +1,750 @@
+//! Syntax tree → typed expressions: resolves names, checks the kind of every operand, and picks
+//! one reading of each unbracketed `×` chain.
+//!
+//! Every operation on the wrong kinds is an error at that span, never a guess: `q × x'` with `q` a
+//! quaternion, `R x'` with `x'` a quaternion, a vector of two components. The messages quote the
+//! user's text and say what would be meant instead.
+
+use std::collections::HashMap;
+
+use crate::algebra::{Rational, Var};
+use crate::diag::{Diagnostic, Span};
+use crate::limits::Limits;
+use crate::syntax::ast::{BinOp, Expr, ExprKind};
+use crate::typed::{Id, Op, Program};
+use crate::value::Shape;
+
+/// Builtin constants: they cannot be declared or defined.
+pub const CONSTANTS: &[(&str, &str)] = &[
+    ("i", "the quaternion unit i"),
+    ("j", "the quaternion unit j"),
+    ("k", "the quaternion unit k"),
+    ("I", "the 3×3 identity matrix"),
+];
+
+/// Builtin functions with their arity and a one-line meaning (for errors and docs).
+pub const FUNCTIONS: &[(&str, usize, &str)] = &[
+    ("conj", 1, "the conjugate q̄ of a quaternion"),
+    ("vec", 1, "the vector part of a quaternion"),
+    ("scalar", 1, "the scalar part of a quaternion"),
+    ("dot", 2, "the dot product of two vectors"),
+    ("cross", 2, "the cross product of two vectors"),
+    ("skew", 1, "the cross-product matrix [v]× of a vector"),
+    ("transpose", 1, "the transpose of a matrix or vector"),
+    ("norm2", 1, "the squared norm |x|² of a quaternion, vector or scalar"),
+    ("inv", 1, "the inverse of a scalar or quaternion"),
+    ("outer", 2, "the outer product a bᵀ of two vectors"),
+    ("trace", 1, "the trace of a matrix"),
+    ("det", 1, "the determinant of a matrix"),
+];
+
+/// What a name stands for.
+#[derive(Clone, Copy, Debug)]
+pub enum Binding {
+    /// A defined object or a symbol, lowered to this node.
+    Node(Id),
+    /// A definition that has errors: uses of it are not reported again.
+    Poisoned,
+}
+
+/// Names in scope: symbols (with their polynomial variables) and definitions.
+#[derive(Default)]
+pub struct Env {
+    /// `vars[i]` is the name of `Var(i)`.
+    pub vars: Vec<String>,
+    pub names: HashMap<String, Binding>,
+}
+
+impl Env {
+    pub fn var_name(&self, v: Var) -> &str {
+        &self.vars[v.0 as usize]
+    }
+
+    /// Names close to `name`, for "did you mean" hints: the same letters and digits with other
+    /// primes, or one edit away.
+    pub fn similar(&self, name: &str) -> Vec<String> {
+        let strip = |s: &str| s.replace('\'', "");
+        let mut out: Vec<String> = self
+            .names
+            .keys()
+            .filter(|n| n.as_str() != name && (strip(n) == strip(name) || edit_distance(n, name) == 1))
+            .cloned()
+            .collect();
+        out.sort();
+        out.truncate(3);
+        out
+    }
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for i in 1..=a.len() {
+        let mut prev = row[0];
+        row[0] = i;
+        for j in 1..=b.len() {
+            let cur = row[j];
+            row[j] = (row[j] + 1).min(row[j - 1] + 1).min(prev + usize::from(a[i - 1] != b[j - 1]));
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+/// A grouping of an unbracketed chain: leaves are operand indices.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Grouping {
+    Leaf(usize),
+    Pair(Box<Grouping>, Box<Grouping>),
+}
+
+/// All groupings of operands `lo..hi` (Catalan(n−1) of them), left-nested first.
+pub fn groupings(lo: usize, hi: usize) -> Vec<Grouping> {
+    if hi - lo == 1 {
+        return vec![Grouping::Leaf(lo)];
+    }
+    let mut out = Vec::new();
+    for split in (lo + 1..hi).rev() {
+        for l in groupings(lo, split) {
+            for r in groupings(split, hi) {
+                out.push(Grouping::Pair(Box::new(l.clone()), Box::new(r)));
+            }
+        }
+    }
+    out
+}
+
+/// Number of groupings of an n-operand chain, saturating.
+pub fn catalan(n: usize) -> usize {
+    let mut c: usize = 1;
+    for k in 0..n.saturating_sub(1) {
+        // C(k+1) = C(k) · 2(2k+1)/(k+2)
+        c = c.saturating_mul(2 * (2 * k + 1)) / (k + 2);
+    }
+    c
+}
+
+/// Renders a grouping with the operands' source text: `(𝐪 × 𝐱') × −𝐪`.
+pub fn render_grouping(g: &Grouping, items: &[&str], top: bool) -> String {
+    match g {
+        Grouping::Leaf(i) => items[*i].to_string(),
+        Grouping::Pair(l, r) => {
+            let s = format!("{} × {}", render_grouping(l, items, false), render_grouping(r, items, false));
+            if top { s } else { format!("({s})") }
+        }
+    }
+}
+
+/// The operand counts of the unbracketed `×` chains in `e`, in the order lowering meets them.
+pub fn chains(e: &Expr, out: &mut Vec<usize>) {
+    visit(e, &mut |e| {
+        if let ExprKind::CrossChain { items, .. } = &e.kind {
+            out.push(items.len());
+        }
+    });
+}
+
+/// Pre-order, left to right: the order in which [`Lowering::expr`] meets nodes.
+pub fn visit(e: &Expr, f: &mut dyn FnMut(&Expr)) {
+    f(e);
+    match &e.kind {
+        ExprKind::Num(_) | ExprKind::Name(_) => {}
+        ExprKind::Paren(a)
+        | ExprKind::Neg(a)
+        | ExprKind::Pow { base: a, .. }
+        | ExprKind::Transpose(a)
+        | ExprKind::Conj(a)
+        | ExprKind::Abs(a) => visit(a, f),
+        ExprKind::Binary { lhs, rhs, .. } => {
+            visit(lhs, f);
+            visit(rhs, f)
+        }
+        ExprKind::CrossChain { items: xs, .. }
+        | ExprKind::Call { args: xs, .. }
+        | ExprKind::Tuple(xs)
+        | ExprKind::VecLit(xs) => xs.iter().for_each(|x| visit(x, f)),
+        ExprKind::MatLit(rows) => rows.iter().flatten().for_each(|x| visit(x, f)),
+    }
+}
+
+/// One lowering pass over expressions, with the groupings to use for the chains it meets.
+pub struct Lowering<'a> {
+    pub prog: &'a mut Program,
+    pub env: &'a Env,
+    pub source: &'a str,
+    pub limits: &'a Limits,
+    /// `picks[n]` is the grouping index of the n-th chain met.
+    pub picks: &'a [usize],
+    next_pick: usize,
+    pub diags: Vec<Diagnostic>,
+    /// Nonzero denominators this reading relies on: `(span, text)` of each divisor.
+    pub divisors: Vec<(Span, Id)>,
+}
+
+type L = Option<Id>;
+
+impl<'a> Lowering<'a> {
+    pub fn new(
+        prog: &'a mut Program,
+        env: &'a Env,
+        source: &'a str,
+        limits: &'a Limits,
+        picks: &'a [usize],
+    ) -> Lowering<'a> {
+        Lowering { prog, env, source, limits, picks, next_pick: 0, diags: Vec::new(), divisors: Vec::new() }
+    }
+
+    fn text(&self, span: Span) -> &str {
+        self.source.get(span.range()).unwrap_or("…")
+    }
+
+    fn err(&mut self, code: &'static str, span: Span, msg: String, label: &str) -> L {
+        self.diags.push(Diagnostic::error(code, span, msg).with_label(label));
+        None
+    }
+
+    fn shape(&self, id: Id) -> Shape {
+        self.prog.shape(id)
+    }
+
+    fn node(&mut self, op: Op, shape: Shape, span: Span) -> Id {
+        self.prog.add(op, shape, span)
+    }
+
+    /// "`q` is a quaternion" for messages.
+    fn describe(&self, e: &Expr, id: Id) -> String {
+        format!("`{}` is {}", self.text(e.span), self.shape(id).article())
+    }
+
+    pub fn expr(&mut self, e: &Expr) -> L {
+        let span = e.span;
+        match &e.kind {
+            ExprKind::Num(text) => {
+                let Some(c) = Rational::parse_decimal(text) else {
+                    return self.err("syntax", span, format!("`{text}` is not a number"), "here");
+                };
+                Some(self.node(Op::Const(c), Shape::Scalar, span))
+            }
+            ExprKind::Name(id) => self.name(&id.name, span),
+            ExprKind::Paren(a) => self.expr(a),
+            ExprKind::Neg(a) => {
+                let a = self.expr(a)?;
+                let s = self.shape(a);
+                Some(self.node(Op::Neg(a), s, span))
+            }
+            ExprKind::Binary { op, op_span, lhs, rhs } => {
+                let (l, r) = (self.expr(lhs), self.expr(rhs));
+                self.binary(*op, *op_span, span, (lhs, l?), (rhs, r?))
+            }
+            ExprKind::CrossChain { items, op_spans } => self.chain(items, op_spans, span),
+            ExprKind::Call { func, args } => self.call(&func.name, func.span, args, span),
+            ExprKind::Tuple(items) => self.tuple(items, span),
+            ExprKind::VecLit(items) => {
+                if items.len() != 3 {
+                    let mut d = Diagnostic::error(
+                        "type",
+                        span,
+                        format!("a vector has 3 components, this one has {}", items.len()),
+                    )
+                    .with_label(format!(
+                        "{} component{}",
+                        items.len(),
+                        if items.len() == 1 { "" } else { "s" }
+                    ));
+                    if items.len() == 1 {
+                        d = d.with_note(
+                            "inside ⟨ ⟩ a space separates components, but `a - b` with spaces on \
+                             both sides is one subtraction: write `⟨-a -b -c⟩` for three components",
+                        );
+                    }
+                    self.diags.push(d);
+                    return None;
+                }
+                let ids = self.scalars(items, "a vector component")?;
+                Some(self.node(Op::MakeVec([ids[0], ids[1], ids[2]]), Shape::Vector, span))
+            }
+            ExprKind::MatLit(rows) => {
+                if rows.len() != 3 || rows.iter().any(|r| r.len() != 3) {
+                    let dims: Vec<String> = rows.iter().map(|r| r.len().to_string()).collect();
+                    return self.err(
+                        "type",
+                        span,
+                        format!("a matrix is 3×3; this one has rows of {} entries", dims.join(", ")),
+                        "not 3×3",
+                    );
+                }
+                let flat: Vec<Expr> = rows.iter().flatten().cloned().collect();
+                let ids = self.scalars(&flat, "a matrix entry")?;
+                let arr: [Id; 9] = ids.try_into().expect("nine entries");
+                Some(self.node(Op::MakeMat(Box::new(arr)), Shape::Matrix, span))
+            }
+            ExprKind::Pow { base, exp, exp_span } => self.pow(base, *exp, *exp_span, span),
+            ExprKind::Transpose(a) => {
+                let id = self.expr(a)?;
+                let s = match self.shape(id) {
+                    Shape::Matrix => Shape::Matrix,
+                    Shape::Vector => Shape::Row,
+                    Shape::Row => Shape::Vector,
+                    _ => {
+                        let d = self.describe(a, id);
+                        return self.err(
+                            "type",
+                            span,
+                            format!("ᵀ transposes a matrix or vector; {d}"),
+                            "no transpose",
+                        );
+                    }
+                };
+                Some(self.node(Op::Transpose(id), s, span))
+            }
+            ExprKind::Conj(a) => {
+                let id = self.expr(a)?;
+                match self.shape(id) {
+                    Shape::Quaternion => Some(self.node(Op::Conj(id), Shape::Quaternion, span)),
+                    Shape::Scalar => Some(id),
+                    _ => {
+                        let d = self.describe(a, id);
+                        self.err(
+                            "type",
+                            span,
+                            format!("the bar conjugates a quaternion; {d}"),
+                            "not a quaternion",
+                        )
+                    }
+                }
+            }
+            ExprKind::Abs(_) => self.err(
+                "type",
+                span,
+                format!(
+                    "`{}` is not a polynomial: write it squared, `|…|²`, or use norm2(…)",
+                    self.text(span)
+                ),
+                "a norm needs an even power",
+            ),
+        }
+    }
+
+    fn scalars(&mut self, items: &[Expr], what: &str) -> Option<Vec<Id>> {
+        let mut ids = Vec::with_capacity(items.len());
+        let mut ok = true;
+        for it in items {
+            match self.expr(it) {
+                Some(id) if self.shape(id) == Shape::Scalar => ids.push(id),
+                Some(id) => {
+                    let d = self.describe(it, id);
+                    self.err("type", it.span, format!("{what} must be a scalar; {d}"), "not a scalar");
+                    ok = false;
+                }
+                None => ok = false,
+            }
+        }
+        ok.then_some(ids)
+    }
+
+    fn name(&mut self, name: &str, span: Span) -> L {
+        match name {
+            "i" => return Some(self.node(Op::Unit(1), Shape::Quaternion, span)),
+            "j" => return Some(self.node(Op::Unit(2), Shape::Quaternion, span)),
+            "k" => return Some(self.node(Op::Unit(3), Shape::Quaternion, span)),
+            "I" => return Some(self.node(Op::Identity, Shape::Matrix, span)),
+            _ => {}
+        }
+        match self.env.names.get(name) {
+            Some(Binding::Node(id)) => Some(*id),
+            Some(Binding::Poisoned) => None,
+            None => {
+                let mut d = Diagnostic::error("name", span, format!("unknown name `{name}`"))
+                    .with_label("not declared or defined");
+                let similar = self.env.similar(name);
+                if !similar.is_empty() {
+                    let list: Vec<String> = similar.iter().map(|s| format!("`{s}`")).collect();
+                    d = d.with_note(format!("did you mean {}?", list.join(" or ")));
+                } else {
+                    d = d.with_note("declare it with `symbols …` or define it with `let …`");
+                }
+                self.diags.push(d);
+                None
+            }
+        }
+    }
+
+    fn binary(
+        &mut self,
+        op: BinOp,
+        op_span: Span,
+        span: Span,
+        (le, l): (&Expr, Id),
+        (re, r): (&Expr, Id),
+    ) -> L {
+        use Shape::*;
+        let (ls, rs) = (self.shape(l), self.shape(r));
+        let sym = op.symbol();
+        match op {
+            BinOp::Add | BinOp::Sub => {
+                // A scalar added to a quaternion is the real quaternion (s, 0), as in (A.3).
+                if matches!((ls, rs), (Scalar, Quaternion) | (Quaternion, Scalar)) {
+                    let (s, s_span) = if ls == Scalar { (l, le.span) } else { (r, re.span) };
+                    let z = self.node(Op::Const(Rational::zero()), Scalar, s_span);
+                    let zv = self.node(Op::MakeVec([z, z, z]), Vector, s_span);
+                    let sq = self.node(Op::MakeQuat(s, zv), Quaternion, s_span);
+                    let (l, r) = if ls == Scalar { (sq, r) } else { (l, sq) };
+                    let op = if op == BinOp::Add { Op::Add(l, r) } else { Op::Sub(l, r) };
+                    return Some(self.node(op, Quaternion, span));
+                }
+                if ls != rs {
+                    let mut d = Diagnostic::error(
+                        "type",
+                        op_span,
+                        format!(
+                            "cannot {} {} and {}",
+                            if op == BinOp::Add { "add" } else { "subtract" },
+                            ls.article(),
+                            rs.article()
+                        ),
+                    )
+                    .with_label(format!("{ls} {sym} {rs}"))
+                    .with_secondary(le.span, self.describe(le, l))
+                    .with_secondary(re.span, self.describe(re, r));
+                    if matches!((ls, rs), (Quaternion, Vector) | (Vector, Quaternion)) {
+                        d = d.with_note("write (0, v) for the pure quaternion of a vector v");
+                    }
+                    self.diags.push(d);
+                    return None;
+                }
+                let op = if op == BinOp::Add { Op::Add(l, r) } else { Op::Sub(l, r) };
+                Some(self.node(op, ls, span))
+            }
+            BinOp::Juxt | BinOp::Star | BinOp::Compose => {
+                let product = match (ls, rs) {
+                    (Quaternion, Quaternion) => Some((Op::Hamilton(l, r), Quaternion)),
+                    _ if op == BinOp::Compose => None,
+                    (Scalar, s) => Some((Op::Scale(l, r), s)),
+                    (s, Scalar) => Some((Op::Scale(r, l), s)),
+                    (Matrix, Matrix) => Some((Op::MatMul(l, r), Matrix)),
+                    (Matrix, Vector) => Some((Op::MatMul(l, r), Vector)),
+                    (Row, Matrix) => Some((Op::MatMul(l, r), Row)),
+                    (Row, Vector) => Some((Op::MatMul(l, r), Scalar)),
+                    (Vector, Row) => Some((Op::MatMul(l, r), Matrix)),
+                    _ => None,
+                };
+                if let Some((op, shape)) = product {
+                    return Some(self.node(op, shape, span));
+                }
+                let what = if op == BinOp::Juxt {
+                    "a product (juxtaposition)".to_string()
+                } else {
+                    format!("`{sym}`")
+                };
+                let mut d = Diagnostic::error(
+                    "type",
+                    if op == BinOp::Juxt { span } else { op_span },
+                    format!("{what} of {} and {} is not defined", ls.article(), rs.article()),
+                )
+                .with_label(format!("{ls} {} {rs}", if op == BinOp::Juxt { "·" } else { sym }))
+                .with_secondary(le.span, self.describe(le, l))
+                .with_secondary(re.span, self.describe(re, r));
+                d = match (op, ls, rs) {
+                    (BinOp::Compose, _, _) => d.with_note("∘ is the Hamilton product of two quaternions; write (0, v) for the pure quaternion of a vector v"),
+                    (_, Vector, Vector) => d.with_note("write • for the dot product or × for the cross product"),
+                    (_, Matrix, Quaternion) => d.with_note("a matrix acts on vectors: apply it to the vector part, (0, R vec(x))"),
+                    _ => d,
+                };
+                self.diags.push(d);
+                None
+            }
+            BinOp::Dot => {
+                if (ls, rs) != (Vector, Vector) {
+                    let d = Diagnostic::error(
+                        "type",
+                        op_span,
+                        format!(
+                            "the dot product needs two vectors, not {} and {}",
+                            ls.article(),
+                            rs.article()
+                        ),
+                    )
+                    .with_label(format!("{ls} • {rs}"))
+                    .with_secondary(le.span, self.describe(le, l))
+                    .with_secondary(re.span, self.describe(re, r));
+                    self.diags.push(d);
+                    return None;
+                }
+                Some(self.node(Op::Dot(l, r), Scalar, span))
+            }
+            BinOp::Cross => self.cross((le, l), (re, r), op_span, span),
+            BinOp::Div => {
+                if rs != Scalar {
+                    let d = self.describe(re, r);
+                    return self.err(
+                        "type",
+                        op_span,
+                        format!("division is by a scalar; {d}"),
+                        "not a scalar divisor",
+                    );
+                }
+                if ls == Row {
+                    let d = self.describe(le, l);
+                    return self.err("type", op_span, format!("cannot divide a row vector; {d}"), "here");
+                }
+                self.divisors.push((re.span, r));
+                Some(self.node(Op::Div(l, r), ls, span))
+            }
+        }
+    }
+
+    fn cross(&mut self, (le, l): (&Expr, Id), (re, r): (&Expr, Id), op_span: Span, span: Span) -> L {
+        let (ls, rs) = (self.shape(l), self.shape(r));
+        if (ls, rs) != (Shape::Vector, Shape::Vector) {
+            let mut d = Diagnostic::error(
+                "type",
+                op_span,
+                format!("the cross product needs two vectors, not {} and {}", ls.article(), rs.article()),
+            )
+            .with_label(format!("{ls} × {rs}"))
+            .with_secondary(le.span, self.describe(le, l))
+            .with_secondary(re.span, self.describe(re, r));
+            if ls == Shape::Quaternion || rs == Shape::Quaternion {
+                d = d.with_note("the vector part of a quaternion q is vec(q) (often written in bold, 𝐪)");
+            }
+            self.diags.push(d);
+            return None;
+        }
+        Some(self.node(Op::Cross(l, r), Shape::Vector, span))
+    }
+
+    /// An unbracketed chain: lowered with the grouping this reading picks.
+    fn chain(&mut self, items: &[Expr], op_spans: &[Span], span: Span) -> L {
+        let pick = self.picks.get(self.next_pick).copied().unwrap_or(0);
+        self.next_pick += 1;
+        let ids: Vec<L> = items.iter().map(|it| self.expr(it)).collect();
+        let ids: Vec<Id> = ids.into_iter().collect::<Option<_>>()?;
+        let all = groupings(0, items.len());
+        let g = &all[pick.min(all.len() - 1)];
+        self.grouped(g, items, &ids, op_spans, span).map(|(id, _)| id)
+    }
+
+    fn grouped(
+        &mut self,
+        g: &Grouping,
+        items: &[Expr],
+        ids: &[Id],
+        op_spans: &[Span],
+        span: Span,
+    ) -> Option<(Id, Span)> {
+        match g {
+            Grouping::Leaf(i) => Some((ids[*i], items[*i].span)),
+            Grouping::Pair(a, b) => {
+                let (la, sa) = self.grouped(a, items, ids, op_spans, span)?;
+                let (lb, sb) = self.grouped(b, items, ids, op_spans, span)?;
+                // The × joining the groups sits just before the first operand of the right group.
+                let first_right = leftmost(b);
+                let op_span = op_spans[first_right - 1];
+                let whole = sa.to(sb);
+                let fake_l = Expr { kind: ExprKind::Num(String::new()), span: sa };
+                let fake_r = Expr { kind: ExprKind::Num(String::new()), span: sb };
+                let id = self.cross((&fake_l, la), (&fake_r, lb), op_span, whole)?;
+                Some((id, whole))
+            }
+        }
+    }
+
+    fn tuple(&mut self, items: &[Expr], span: Span) -> L {
+        if items.len() != 2 {
+            return self.err(
+                "type",
+                span,
+                format!("a quaternion is written (scalar, vector); this tuple has {} parts", items.len()),
+                "expected (s, v)",
+            );
+        }
+        let (s, v) = (self.expr(&items[0]), self.expr(&items[1]));
+        let (s, v) = (s?, v?);
+        if self.shape(s) != Shape::Scalar || self.shape(v) != Shape::Vector {
+            let (ds, dv) = (self.describe(&items[0], s), self.describe(&items[1], v));
+            return self.err(
+                "type",
+                span,
+                format!("a quaternion is written (scalar, vector): {ds}, {dv}"),
+                "expected (s, v)",
+            );
+        }
+        Some(self.node(Op::MakeQuat(s, v), Shape::Quaternion, span))
+    }
+
+    fn pow(&mut self, base: &Expr, exp: i64, exp_span: Span, span: Span) -> L {
+        if exp.unsigned_abs() > u64::from(self.limits.max_exponent) {
+            self.diags.push(
+                Diagnostic::error(
+                    "limit",
+                    exp_span,
+                    format!(
+                        "exponent {exp} is larger than the limit `max_exponent` = {}",
+                        self.limits.max_exponent
+                    ),
+                )
+                .with_label("exponent too large")
+                .with_note(Limits::how_to_raise("max_exponent")),
+            );
+            return None;
+        }
+        // |e|^(2k) is the k-th power of the squared norm.
+        if let ExprKind::Abs(inner) = &base.kind {
+            if exp < 0 || exp % 2 != 0 {
+                return self.err(
+                    "type",
+                    span,
+                    format!(
+                        "`{}` is not a polynomial: a norm needs an even, non-negative power",
+                        self.text(span)
+                    ),
+                    "odd power of a norm",
+                );
+            }
+            let id = self.expr(inner)?;
+            if self.shape(id) == Shape::Matrix {
+                let d = self.describe(inner, id);
+                return self.err(
+                    "type",
+                    span,
+                    format!("|…| is the norm of a scalar, vector or quaternion; {d}"),
+                    "here",
+                );
+            }
+            let n2 = self.node(Op::Norm2(id), Shape::Scalar, span);
+            return Some(if exp == 2 {
+                n2
+            } else {
+                self.node(Op::Pow(n2, (exp / 2) as u32), Shape::Scalar, span)
+            });
+        }
+        let id = self.expr(base)?;
+        let shape = self.shape(id);
+        match shape {
+            Shape::Scalar | Shape::Quaternion | Shape::Matrix => {}
+            _ => {
+                let d = self.describe(base, id);
+                return self.err(
+                    "type",
+                    exp_span,
+                    format!(
+                        "powers are of scalars, quaternions and matrices; {d} (for |v|² write v • v or |v|²)"
+                    ),
+                    "no power of this kind",
+                );
+            }
+        }
+        if exp >= 0 {
+            return Some(self.node(Op::Pow(id, exp as u32), shape, span));
+        }
+        if shape == Shape::Matrix {
+            let d = self.describe(base, id);
+            return self.err(
+                "type",
+                exp_span,
+                format!("the inverse of a matrix is not supported; {d}"),
+                "here",
+            );
+        }
+        let inv = self.node(Op::Inverse(id), shape, span);
+        self.divisors.push((base.span, id));
+        Some(if exp == -1 { inv } else { self.node(Op::Pow(inv, exp.unsigned_abs() as u32), shape, span) })
+    }
+
+    fn call(&mut self, func: &str, func_span: Span, args: &[Expr], span: Span) -> L {
+        let Some(&(_, arity, meaning)) = FUNCTIONS.iter().find(|f| f.0 == func) else {
+            return self.err(
+                "name",
+                func_span,
+                format!("unknown function `{func}`"),
+                "not a builtin function",
+            );
+        };
+        if args.len() != arity {
+            return self.err(
+                "type",
+                span,
+                format!(
+                    "`{func}` takes {arity} argument{} ({meaning}), not {}",
+                    if arity == 1 { "" } else { "s" },
+                    args.len()
+                ),
+                "wrong number of arguments",
+            );
+        }
+        let ids: Vec<L> = args.iter().map(|a| self.expr(a)).collect();
+        let ids: Vec<Id> = ids.into_iter().collect::<Option<_>>()?;
+        let shapes: Vec<Shape> = ids.iter().map(|&i| self.shape(i)).collect();
+        use Shape::*;
+        let result = match (func, shapes.as_slice()) {
+            ("conj", [Quaternion]) => Some((Op::Conj(ids[0]), Quaternion)),
+            ("vec", [Quaternion]) => Some((Op::VecPart(ids[0]), Vector)),
+            ("scalar", [Quaternion]) => Some((Op::ScalarPart(ids[0]), Scalar)),
+            ("dot", [Vector, Vector]) => Some((Op::Dot(ids[0], ids[1]), Scalar)),
+            ("cross", [Vector, Vector]) => Some((Op::Cross(ids[0], ids[1]), Vector)),
+            ("skew", [Vector]) => Some((Op::Skew(ids[0]), Matrix)),
+            ("transpose", [Matrix]) => Some((Op::Transpose(ids[0]), Matrix)),
+            ("transpose", [Vector]) => Some((Op::Transpose(ids[0]), Row)),
+            ("transpose", [Row]) => Some((Op::Transpose(ids[0]), Vector)),
+            ("norm2", [Scalar | Vector | Quaternion | Row]) => Some((Op::Norm2(ids[0]), Scalar)),
+            ("inv", [Scalar | Quaternion]) => {
+                self.divisors.push((args[0].span, ids[0]));
+                Some((Op::Inverse(ids[0]), shapes[0]))
+            }
+            ("outer", [Vector, Vector]) => {
+                let t = self.node(Op::Transpose(ids[1]), Row, args[1].span);
+                Some((Op::MatMul(ids[0], t), Matrix))
+            }
+            ("trace", [Matrix]) => Some((Op::Trace(ids[0]), Scalar)),
+            ("det", [Matrix]) => Some((Op::Det(ids[0]), Scalar)),
+            _ => None,
+        };
+        match result {
+            Some((op, shape)) => Some(self.node(op, shape, span)),
+            None => {
+                let got: Vec<String> = args.iter().zip(&ids).map(|(a, &i)| self.describe(a, i)).collect();
+                self.err(
+                    "type",
+                    span,
+                    format!("`{func}` is {meaning}; {}", got.join(", ")),
+                    "wrong kind of argument",
+                )
+            }
+        }
+    }
+}
+
+fn leftmost(g: &Grouping) -> usize {
+    match g {
+        Grouping::Leaf(i) => *i,
+        Grouping::Pair(l, _) => leftmost(l),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn catalan_counts_groupings() {
+        for n in 1..7 {
+            assert_eq!(groupings(0, n).len(), catalan(n), "n = {n}");
+        }
+        assert_eq!(catalan(3), 2);
+        assert_eq!(catalan(4), 5);
+    }
+
+    #[test]
+    fn groupings_render_left_nested_first() {
+        let items = ["a", "b", "c"];
+        let r: Vec<String> = groupings(0, 3).iter().map(|g| render_grouping(g, &items, true)).collect();
+        assert_eq!(r, ["(a × b) × c", "a × (b × c)"]);
+    }
+
+    #[test]
+    fn edit_distance_is_levenshtein() {
+        assert_eq!(edit_distance("x0", "x'0"), 1);
+        assert_eq!(edit_distance("abc", "abc"), 0);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+}

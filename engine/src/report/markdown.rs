@@ -1,0 +1,1 @@
+//! Markdown rendering of a replay (to be written with the documentation issue).

@@ -1,0 +1,135 @@
+//! Verdicts → reports: plain text for the terminal, JSON for machines, Markdown for readers.
+//!
+//! All three read the same [`Replay`](crate::replay::Replay), so they cannot disagree about what
+//! was checked.
+
+pub mod json;
+pub mod markdown;
+pub mod text;
+
+use crate::algebra::PolyStyle;
+use crate::check::{Verdict, show};
+use crate::replay::Replay;
+
+/// A name in Unicode as printed: `q0` → `q₀`, `x'1` → `x′₁`.
+pub fn unicode_name(name: &str) -> String {
+    name.chars()
+        .map(|c| match c {
+            '0'..='9' => char::from_u32(0x2080 + (c as u32 - '0' as u32)).unwrap_or(c),
+            '\'' => '′',
+            c => c,
+        })
+        .collect()
+}
+
+/// A name in LaTeX: `q0` → `q_{0}`, `x'1` → `x'_{1}`, `𝐪` → `\mathbf{q}`, `θ` → `\theta`.
+pub fn latex_name(name: &str) -> String {
+    let letters: String = name.chars().take_while(|c| c.is_alphabetic() || *c == '_').collect();
+    let rest = &name[letters.len()..];
+    let primes: String = rest.chars().take_while(|&c| c == '\'').collect();
+    let digits = &rest[primes.len()..];
+    let mut base = String::new();
+    let mut bold = String::new();
+    for c in letters.chars() {
+        let cp = c as u32;
+        if (0x1D41A..=0x1D433).contains(&cp) {
+            bold.push(char::from_u32(cp - 0x1D41A + 'a' as u32).unwrap_or(c));
+        } else if (0x1D400..=0x1D419).contains(&cp) {
+            bold.push(char::from_u32(cp - 0x1D400 + 'A' as u32).unwrap_or(c));
+        } else {
+            base.push_str(&greek(c));
+        }
+    }
+    let mut out = String::new();
+    if !bold.is_empty() {
+        out.push_str(&format!("\\mathbf{{{bold}}}"));
+    }
+    out.push_str(&base);
+    if base.chars().count() > 1 && !base.starts_with('\\') {
+        out = format!("\\mathrm{{{out}}}");
+    }
+    out.push_str(&primes);
+    if !digits.is_empty() {
+        out.push_str(&format!("_{{{digits}}}"));
+    }
+    out
+}
+
+fn greek(c: char) -> String {
+    const G: &[(char, &str)] = &[
+        ('α', "\\alpha"),
+        ('β', "\\beta"),
+        ('γ', "\\gamma"),
+        ('δ', "\\delta"),
+        ('θ', "\\theta"),
+        ('φ', "\\phi"),
+        ('ϕ', "\\phi"),
+        ('ψ', "\\psi"),
+        ('ω', "\\omega"),
+        ('λ', "\\lambda"),
+    ];
+    G.iter().find(|(g, _)| *g == c).map_or_else(|| c.to_string(), |(_, s)| format!("{s} "))
+}
+
+/// "holds", "holds under (A.4), (A.7)", "FAILS", "undecided".
+pub fn verdict_word(v: &Verdict) -> String {
+    match v {
+        Verdict::Holds => "holds".to_string(),
+        Verdict::HoldsUnder(h) => format!("holds under {}", paren_labels(h)),
+        Verdict::Fails(_) => "FAILS".to_string(),
+        Verdict::Undecided(_) => "undecided".to_string(),
+    }
+}
+
+pub fn paren_labels(labels: &[String]) -> String {
+    labels.iter().map(|l| format!("({l})")).collect::<Vec<_>>().join(", ")
+}
+
+/// The residual of a failure, and the point, in the given style.
+pub fn failure_lines(r: &Replay, v: &Verdict, style: PolyStyle) -> Vec<String> {
+    let Verdict::Fails(f) = v else { return Vec::new() };
+    let point: Vec<String> = f.point.iter().map(|(v, x)| format!("{} = {}", r.var_name(*v), x)).collect();
+    let under = if f.hypotheses.is_empty() {
+        String::new()
+    } else {
+        format!(" (which satisfies {})", paren_labels(&f.hypotheses))
+    };
+    vec![
+        format!("{} differs: lhs − rhs = {}", f.entry, show(&f.residual, style, &r.vars)),
+        format!("counterexample{under}: {}", point.join(", ")),
+        format!("there lhs = {} and rhs = {}", f.lhs_value, f.rhs_value),
+    ]
+}
+
+/// The worst verdict of an item's links, or `None` for an item without claims.
+pub fn item_verdict(item: &crate::replay::Item) -> Option<&Verdict> {
+    item.links.iter().map(|l| &l.verdict).max_by_key(|v| v.severity())
+}
+
+/// The union of hypotheses over an item's links, in first-use order.
+pub fn item_hypotheses(item: &crate::replay::Item) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for l in &item.links {
+        for h in l.verdict.hypotheses() {
+            if !out.contains(h) {
+                out.push(h.clone());
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_render_in_each_style() {
+        assert_eq!(unicode_name("x'1"), "x′₁");
+        assert_eq!(latex_name("q0"), "q_{0}");
+        assert_eq!(latex_name("x'1"), "x'_{1}");
+        assert_eq!(latex_name("𝐱'"), "\\mathbf{x}'");
+        assert_eq!(latex_name("θ"), "\\theta ");
+        assert_eq!(latex_name("qv"), "\\mathrm{qv}");
+    }
+}

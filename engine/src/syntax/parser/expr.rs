@@ -1,0 +1,591 @@
+//! Expressions. Precedence, lowest first:
+//!
+//! ```text
+//! 0  + −                       left-associative
+//! 1  • · ⋅ . dot               left-associative
+//! 2  × cross                   2 operands: ×; 3 or more: a chain (the grouping is not written)
+//! 3  ∘ * /                     left-associative
+//!    prefix − +                −a b is −(a b)
+//!    juxtaposition             2 q0 (…), left-associative
+//!    postfix ² ⁻¹ ᵀ ̄ ^n ^T
+//!    atoms: number, name, builtin(args), (e), (e, e…), <…>, ⟨…⟩, […], |e|
+//! ```
+//!
+//! The four binary levels are read flat, `operand (op operand)*`, and then grouped level by level
+//! ([`Parser::group`]) instead of by one function per level: the result is the same tree, but
+//! each bracket level costs four stack frames fewer, which matters because brackets may nest up
+//! to `max_nesting` deep.
+//!
+//! Inside `< >`, `⟨ ⟩` and `[ ]` ("entry mode") whitespace separates entries, so the loops stop
+//! where an entry ends (see [`Parser::entry_ends_before`]). Every node carries the depth of its
+//! tree, so that no input builds a tree deep enough to overflow whoever walks it later.
+
+use super::super::ast::{BinOp, Expr, ExprKind, Ident};
+use super::super::lexer::{Bracket, Kw, Tok, Token, exponent_too_large};
+use super::{Fail, PResult, Parser, syntax};
+use crate::diag::{Diagnostic, Span};
+
+/// Functions that are called as `name(args)` when the `(` follows directly.
+const BUILTINS: &[&str] =
+    &["conj", "vec", "scalar", "dot", "cross", "skew", "transpose", "norm2", "inv", "outer", "trace", "det"];
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Entry {
+    /// Ordinary expression: whitespace means nothing.
+    No,
+    /// Directly inside `< >` or `⟨ ⟩`.
+    Vector,
+    /// Directly inside `[ ]`: a line break also separates rows.
+    Matrix,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Ctx {
+    entry: Entry,
+    /// Directly inside `| |`: a `|` closes rather than starting a juxtaposed `|…|`.
+    in_abs: bool,
+}
+
+impl Ctx {
+    const TOP: Ctx = Ctx { entry: Entry::No, in_abs: false };
+}
+
+/// What is empty in a vector or matrix literal.
+enum Empty {
+    /// `<>`, `[]`.
+    Brackets(Span),
+    /// `[a;]`: the span of the `;`.
+    RowAfter(Span),
+    /// `<,a>`, `[a;;b]`: at the current token.
+    Before,
+}
+
+/// An expression (boxed, so moving it around the parser is cheap) and the depth of its tree.
+pub(super) struct Node {
+    e: Box<Expr>,
+    depth: usize,
+}
+
+/// The binding strength of a binary operator (higher binds tighter).
+fn precedence(op: BinOp) -> u8 {
+    match op {
+        BinOp::Add | BinOp::Sub => 0,
+        BinOp::Dot => 1,
+        BinOp::Cross => 2,
+        BinOp::Compose | BinOp::Star | BinOp::Div => 3,
+        // Juxtaposition binds tighter still; it is parsed with the operands, never grouped here.
+        BinOp::Juxt => u8::MAX,
+    }
+}
+
+/// Binary operators with their spans, in the order written.
+type Ops = Vec<(BinOp, Span)>;
+
+fn unbox(nodes: Vec<Node>) -> Vec<Expr> {
+    nodes.into_iter().map(|n| *n.e).collect()
+}
+
+fn max_depth<'n>(nodes: impl IntoIterator<Item = &'n Node>) -> usize {
+    nodes.into_iter().map(|n| n.depth).max().unwrap_or(0)
+}
+
+impl Parser<'_> {
+    /// A whole expression outside any bracket.
+    pub(super) fn expr_top(&mut self) -> PResult<Expr> {
+        Ok(*self.expr(Ctx::TOP)?.e)
+    }
+
+    /// Builds a node one level above `child_depth`, refusing trees deeper than `max_nesting`.
+    fn node(&mut self, kind: ExprKind, span: Span, child_depth: usize) -> PResult<Node> {
+        let depth = child_depth + 1;
+        if depth > self.limits.max_nesting {
+            return Err(self.too_deep(span));
+        }
+        Ok(Node { e: Box::new(Expr { kind, span }), depth })
+    }
+
+    /// Numbers and names have depth 0, so `((b))` is two levels deep.
+    fn leaf(kind: ExprKind, span: Span) -> Node {
+        Node { e: Box::new(Expr { kind, span }), depth: 0 }
+    }
+
+    fn binary(&mut self, op: BinOp, op_span: Span, lhs: Node, rhs: Node) -> PResult<Node> {
+        let span = lhs.e.span.to(rhs.e.span);
+        let depth = lhs.depth.max(rhs.depth);
+        self.node(ExprKind::Binary { op, op_span, lhs: lhs.e, rhs: rhs.e }, span, depth)
+    }
+
+    /// In entry mode, does the current token start a new entry (or row) rather than continue the
+    /// current one? `operator`: the token is being considered as a binary operator.
+    fn entry_ends_before(&self, ctx: Ctx, operator: bool) -> bool {
+        let Some(t) = self.peek() else { return true };
+        match ctx.entry {
+            Entry::No => false,
+            // A line break inside `[ ]` separates rows.
+            Entry::Matrix if t.line_start => true,
+            // MATLAB's rule: `[a -b]` is two entries, `[a - b]` and `[a-b]` one.
+            _ if operator => matches!(t.kind, Tok::Plus | Tok::Minus) && t.space_before && !t.space_after,
+            _ => false,
+        }
+    }
+
+    /// Can `t` begin an operand of a juxtaposition (or a new entry)? Operators, closers, `,`,
+    /// `=`, and `dot`/`cross` (operators in this position) cannot.
+    fn begins_operand(t: &Token, ctx: Ctx) -> bool {
+        match t.kind {
+            Tok::Num(_) | Tok::Name(_) | Tok::Open(_) => true,
+            Tok::Bar => !ctx.in_abs,
+            _ => false,
+        }
+    }
+
+    /// The binary operator at the current token, if it continues the expression.
+    fn binary_op(&self, ctx: Ctx) -> Option<BinOp> {
+        let op = match self.peek_kind()? {
+            Tok::Plus => BinOp::Add,
+            Tok::Minus => BinOp::Sub,
+            Tok::DotOp | Tok::Kw(Kw::Dot) => BinOp::Dot,
+            Tok::CrossOp | Tok::Kw(Kw::Cross) => BinOp::Cross,
+            Tok::Compose => BinOp::Compose,
+            Tok::Star => BinOp::Star,
+            Tok::Slash => BinOp::Div,
+            _ => return None,
+        };
+        (!self.entry_ends_before(ctx, true)).then_some(op)
+    }
+
+    /// `operand (op operand)*`, grouped by precedence, tightest first.
+    fn expr(&mut self, ctx: Ctx) -> PResult<Node> {
+        let mut items = vec![self.operand(ctx)?];
+        let mut ops = Vec::new();
+        while let Some(op) = self.binary_op(ctx) {
+            ops.push((op, self.bump().span));
+            items.push(self.operand(ctx)?);
+        }
+        for level in (0..=3).rev() {
+            if ops.is_empty() {
+                break;
+            }
+            (items, ops) = self.group(items, ops, level)?;
+        }
+        Ok(items.pop().unwrap_or_else(|| unreachable!("one more operand than operators")))
+    }
+
+    /// Joins the runs of operands around the operators of precedence `level`; `items[i]` and
+    /// `items[i + 1]` are the operands of `ops[i]`. Returns the shorter lists that remain.
+    fn group(&mut self, items: Vec<Node>, ops: Ops, level: u8) -> PResult<(Vec<Node>, Ops)> {
+        let mut out_items = Vec::new();
+        let mut out_ops = Vec::new();
+        let mut items = items.into_iter();
+        let mut run = vec![items.next().unwrap_or_else(|| unreachable!())];
+        let mut run_ops = Vec::new();
+        for ((op, span), rhs) in ops.into_iter().zip(items) {
+            if precedence(op) == level {
+                run_ops.push((op, span));
+                run.push(rhs);
+            } else {
+                out_items.push(self.join(std::mem::take(&mut run), std::mem::take(&mut run_ops))?);
+                out_ops.push((op, span));
+                run.push(rhs);
+            }
+        }
+        out_items.push(self.join(run, run_ops)?);
+        Ok((out_items, out_ops))
+    }
+
+    /// `a op b op c` at one precedence level: left-associative, except that three or more `×`
+    /// are kept as an [`ExprKind::CrossChain`] for the checker to judge.
+    fn join(&mut self, run: Vec<Node>, ops: Ops) -> PResult<Node> {
+        if ops.len() >= 2 && ops[0].0 == BinOp::Cross {
+            let span = run[0].e.span.to(run[run.len() - 1].e.span);
+            let depth = max_depth(&run);
+            let kind = ExprKind::CrossChain {
+                items: unbox(run),
+                op_spans: ops.into_iter().map(|(_, s)| s).collect(),
+            };
+            return self.node(kind, span, depth);
+        }
+        let mut run = run.into_iter();
+        let mut lhs = run.next().unwrap_or_else(|| unreachable!());
+        for ((op, span), rhs) in ops.into_iter().zip(run) {
+            lhs = self.binary(op, span, lhs, rhs)?;
+        }
+        Ok(lhs)
+    }
+
+    /// Prefix signs, then operands side by side (juxtaposition). The signs are read in a loop,
+    /// not by recursion, so a line of 100 000 `−` is harmless.
+    fn operand(&mut self, ctx: Ctx) -> PResult<Node> {
+        let mut minus = Vec::new();
+        while let Some(Tok::Minus | Tok::Plus) = self.peek_kind() {
+            let t = self.bump();
+            // A prefix `+` changes nothing and is dropped.
+            if t.kind == Tok::Minus {
+                minus.push(t.span);
+            }
+            if minus.len() > self.limits.max_nesting {
+                return Err(self.too_deep(t.span));
+            }
+        }
+        let mut e = self.postfix(ctx)?;
+        // `2 q0 (…)`; in entry mode never across whitespace, which separates entries there.
+        while let Some(t) = self.peek() {
+            if !Self::begins_operand(t, ctx) || (ctx.entry != Entry::No && t.space_before) {
+                break;
+            }
+            let at = t.span.start as usize;
+            let rhs = self.postfix(ctx)?;
+            e = self.binary(BinOp::Juxt, Span::new(at, at), e, rhs)?;
+        }
+        for &sign in minus.iter().rev() {
+            let span = sign.to(e.e.span);
+            let depth = e.depth;
+            e = self.node(ExprKind::Neg(e.e), span, depth)?;
+        }
+        Ok(e)
+    }
+
+    /// An atom and its postfixes: `q̄ᵀ`, `x^2^3`, `q⁻¹`.
+    fn postfix(&mut self, ctx: Ctx) -> PResult<Node> {
+        let mut e = self.atom()?;
+        while !self.entry_ends_before(ctx, false) {
+            let Some(t) = self.peek() else { break };
+            let span = e.e.span.to(t.span);
+            e = match t.kind {
+                Tok::Super(exp) => {
+                    self.bump();
+                    self.pow(e, exp, span)?
+                }
+                Tok::Transpose => {
+                    self.bump();
+                    self.node(ExprKind::Transpose(e.e), span, e.depth)?
+                }
+                Tok::Overline => {
+                    // Only directly on a name or a closing bracket: `q̄`, `(p q)̄`.
+                    let prev = &self.toks[self.pos - 1].kind;
+                    if t.space_before
+                        || !matches!(prev, Tok::Name(_) | Tok::Close(_) | Tok::Bar | Tok::Overline)
+                    {
+                        return Err(self.misplaced_overline());
+                    }
+                    self.bump();
+                    self.node(ExprKind::Conj(e.e), span, e.depth)?
+                }
+                Tok::Caret => {
+                    self.bump();
+                    self.caret(e)?
+                }
+                _ => break,
+            };
+        }
+        Ok(e)
+    }
+
+    /// `span` runs from the base to the end of the exponent.
+    fn pow(&mut self, base: Node, exp: i64, span: Span) -> PResult<Node> {
+        let exp_span = Span { start: self.toks[self.pos - 1].span.start, ..span };
+        self.node(ExprKind::Pow { base: base.e, exp, exp_span }, span, base.depth)
+    }
+
+    /// After `^`: an integer, `-`integer, `(`integer`)`, `(-`integer`)` or `T`.
+    fn caret(&mut self, base: Node) -> PResult<Node> {
+        if matches!(self.peek_kind(), Some(Tok::Name(n)) if n == "T") {
+            let span = base.e.span.to(self.bump().span);
+            return self.node(ExprKind::Transpose(base.e), span, base.depth);
+        }
+        let start = self.here();
+        let paren = self.eat(&Tok::Open(Bracket::Paren)).is_some();
+        let negative = self.eat(&Tok::Minus).is_some();
+        let Some(Tok::Num(digits)) = self.peek_kind() else {
+            return Err(self.expected("an integer exponent or `T` after `^`"));
+        };
+        let mut signed = if negative { format!("-{digits}") } else { digits.clone() };
+        let num_span = self.bump().span;
+        let mut end = num_span;
+        if paren {
+            match self.eat(&Tok::Close(Bracket::Paren)) {
+                Some(close) => end = close,
+                None => return Err(self.expected("`)` after the exponent")),
+            }
+        }
+        if signed.contains('.') {
+            return Err(self.fractional_exponent(num_span, std::mem::take(&mut signed)));
+        }
+        let exp_span = start.to(end);
+        let Ok(exp) = signed.parse::<i64>() else {
+            return Err(self.fail(exponent_too_large(exp_span)));
+        };
+        let span = base.e.span.to(exp_span);
+        self.node(ExprKind::Pow { base: base.e, exp, exp_span }, span, base.depth)
+    }
+
+    fn atom(&mut self) -> PResult<Node> {
+        let Some(t) = self.peek() else { return Err(self.expected_operand()) };
+        // `conj(q)` is a call only with the `(` right after the name; `conj (q)` is juxtaposition.
+        let call = self.nth(1).is_some_and(|n| n.kind == Tok::Open(Bracket::Paren) && !n.space_before);
+        let span = t.span;
+        match &t.kind {
+            Tok::Num(n) => {
+                let kind = ExprKind::Num(n.clone());
+                self.bump();
+                Ok(Self::leaf(kind, span))
+            }
+            Tok::Name(n) if call && BUILTINS.contains(&n.as_str()) => {
+                let func = Ident { name: n.clone(), span };
+                self.call(func)
+            }
+            // In operand position `dot(` and `cross(` are calls (elsewhere they are operators).
+            Tok::Kw(kw @ (Kw::Dot | Kw::Cross)) if call => {
+                let func = Ident { name: kw.as_str().to_string(), span };
+                self.call(func)
+            }
+            Tok::Name(n) => {
+                let ident = Ident { name: n.clone(), span };
+                self.bump();
+                Ok(Self::leaf(ExprKind::Name(ident), span))
+            }
+            Tok::Kw(kw) if !matches!(kw, Kw::Dot | Kw::Cross) => {
+                let kw = *kw;
+                Err(self.keyword_as_name(kw))
+            }
+            Tok::Open(Bracket::Paren) => self.paren(),
+            Tok::Open(b @ (Bracket::Angle | Bracket::Math)) => {
+                let b = *b;
+                self.vector(b)
+            }
+            Tok::Open(Bracket::Square) => self.matrix(),
+            Tok::Bar => self.abs(),
+            _ => Err(self.expected_operand()),
+        }
+    }
+
+    /// Comma-separated expressions up to the `)` matching `open` (already consumed).
+    fn paren_list(&mut self, open: Span) -> PResult<(Vec<Node>, Span)> {
+        self.enter(open)?;
+        let mut items = Vec::new();
+        if !self.is(&Tok::Close(Bracket::Paren)) {
+            items.push(self.expr(Ctx::TOP)?);
+            while self.eat(&Tok::Comma).is_some() {
+                items.push(self.expr(Ctx::TOP)?);
+            }
+        }
+        let Some(close) = self.eat(&Tok::Close(Bracket::Paren)) else {
+            return Err(self.unclosed_here(open, "`,` or `)`"));
+        };
+        self.leave();
+        Ok((items, open.to(close)))
+    }
+
+    fn call(&mut self, func: Ident) -> PResult<Node> {
+        let start = self.bump().span;
+        let open = self.bump().span;
+        let (args, span) = self.paren_list(open)?;
+        let depth = max_depth(&args);
+        self.node(ExprKind::Call { func, args: unbox(args) }, start.to(span), depth)
+    }
+
+    /// `(e)` or `(e, e, …)`.
+    fn paren(&mut self) -> PResult<Node> {
+        let open = self.bump().span;
+        let (mut items, span) = self.paren_list(open)?;
+        let depth = max_depth(&items);
+        match items.len() {
+            0 => {
+                Err(self.fail(syntax(span, "empty parentheses: expected an expression between `(` and `)`")))
+            }
+            1 => {
+                let inner = items.pop().unwrap_or_else(|| unreachable!());
+                self.node(ExprKind::Paren(inner.e), span, depth)
+            }
+            _ => self.node(ExprKind::Tuple(unbox(items)), span, depth),
+        }
+    }
+
+    fn abs(&mut self) -> PResult<Node> {
+        let open = self.bump().span;
+        self.enter(open)?;
+        let inner = self.expr(Ctx { entry: Entry::No, in_abs: true })?;
+        let Some(close) = self.eat(&Tok::Bar) else {
+            return Err(self.unclosed_here(open, "`|` to close the `|`"));
+        };
+        self.leave();
+        let depth = inner.depth;
+        self.node(ExprKind::Abs(inner.e), open.to(close), depth)
+    }
+
+    fn vector(&mut self, b: Bracket) -> PResult<Node> {
+        let open = self.bump().span;
+        let (mut rows, span) = self.entries(open, b)?;
+        let items = rows.pop().unwrap_or_default();
+        let depth = max_depth(&items);
+        self.node(ExprKind::VecLit(unbox(items)), span, depth)
+    }
+
+    fn matrix(&mut self) -> PResult<Node> {
+        let open = self.bump().span;
+        let (rows, span) = self.entries(open, Bracket::Square)?;
+        // Ragged rows are reported, but the matrix is still built (it matters for `printed`).
+        if let Some(bad) = rows.iter().find(|r| r.len() != rows[0].len()) {
+            let d = ragged_rows(&rows[0], bad);
+            self.diags.push(d);
+        }
+        let depth = max_depth(rows.iter().flatten());
+        let rows = rows.into_iter().map(unbox).collect();
+        self.node(ExprKind::MatLit(rows), span, depth)
+    }
+
+    /// The entries up to the closing bracket `b` (the opener is consumed): separated by `,` or
+    /// by whitespace, and in `[ ]` grouped into rows by `;` or line breaks. A vector is one row.
+    fn entries(&mut self, open: Span, b: Bracket) -> PResult<(Vec<Vec<Node>>, Span)> {
+        self.enter(open)?;
+        let matrix = b == Bracket::Square;
+        let ctx = Ctx { entry: if matrix { Entry::Matrix } else { Entry::Vector }, in_abs: false };
+        let mut rows: Vec<Vec<Node>> = Vec::new();
+        let mut row: Vec<Node> = Vec::new();
+        loop {
+            // At the start of an entry.
+            if let Some(close) = self.eat(&Tok::Close(b)) {
+                if row.is_empty() {
+                    let empty = if rows.is_empty() {
+                        Empty::Brackets(open.to(close))
+                    } else {
+                        // `[a;]`: the row after the `;` (just before the `]`) is empty.
+                        Empty::RowAfter(self.toks[self.pos - 2].span)
+                    };
+                    return Err(self.empty_entries(empty, matrix));
+                }
+                rows.push(row);
+                self.leave();
+                return Ok((rows, open.to(close)));
+            }
+            if matches!(self.peek_kind(), Some(Tok::Comma | Tok::Semi)) {
+                return Err(self.empty_entries(Empty::Before, matrix));
+            }
+            row.push(self.expr(ctx)?);
+
+            // After an entry: a separator, the end, or (after whitespace) the next entry.
+            let Some(t) = self.peek() else { return Err(self.expected_operand()) };
+            match t.kind {
+                Tok::Comma => {
+                    self.bump();
+                    if matches!(self.peek_kind(), Some(Tok::Close(_) | Tok::Comma | Tok::Semi)) {
+                        let what = if matrix { "an entry after `,`" } else { "a component after `,`" };
+                        return Err(self.expected(what));
+                    }
+                }
+                Tok::Close(k) if k == b => {}
+                Tok::Semi if matrix => {
+                    self.bump();
+                    rows.push(std::mem::take(&mut row));
+                }
+                _ if matrix && t.line_start => rows.push(std::mem::take(&mut row)),
+                Tok::Plus | Tok::Minus if t.space_before => {}
+                _ if t.space_before && Self::begins_operand(t, ctx) => {}
+                _ => return Err(self.bad_separator(b)),
+            }
+        }
+    }
+
+    // ---- errors, out of line so that the recursive functions keep small stack frames -------
+
+    /// "expected an expression after `+`, found end of line".
+    #[cold]
+    #[inline(never)]
+    fn expected_operand(&mut self) -> Fail {
+        let what = match self.prev_text() {
+            Some(prev) => format!("an expression after {prev}"),
+            None => "an expression".to_string(),
+        };
+        self.expected(&what)
+    }
+
+    /// Expected `what` (the closer of `open`, or a separator) but found something else.
+    #[cold]
+    #[inline(never)]
+    fn unclosed_here(&mut self, open: Span, what: &str) -> Fail {
+        if matches!(self.peek_kind(), Some(Tok::Error(_))) {
+            return Fail;
+        }
+        let found = self.describe(self.peek());
+        let d = syntax(self.here(), format!("expected {what}, found {found}"))
+            .with_label(format!("expected {what}"))
+            .with_secondary(open, "to close this");
+        self.fail(d)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn misplaced_overline(&mut self) -> Fail {
+        let d = syntax(self.here(), "a combining overline must directly follow a name or a closing bracket")
+            .with_label("nothing to put the bar on")
+            .with_note("write `q̄` (the letter, then U+0305 or U+0304), or `conj(…)`");
+        self.fail(d)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn fractional_exponent(&mut self, span: Span, digits: String) -> Fail {
+        let d = syntax(
+            span,
+            format!("an exponent must be an integer, found `{}`", digits.trim_start_matches('-')),
+        )
+        .with_label("not an integer");
+        self.fail(d)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn empty_entries(&mut self, empty: Empty, matrix: bool) -> Fail {
+        let (what, whats) = if matrix { ("matrix", "an entry") } else { ("vector", "a component") };
+        let d = match empty {
+            Empty::Brackets(span) => {
+                syntax(span, format!("empty {what}: expected {whats} between the brackets"))
+            }
+            Empty::RowAfter(semi) => syntax(semi, "empty row: expected an entry after `;`"),
+            Empty::Before if self.is(&Tok::Semi) => {
+                syntax(self.here(), "empty row: expected an entry before `;`")
+            }
+            Empty::Before => {
+                let found = self.describe(self.peek());
+                syntax(self.here(), format!("empty entry: expected {whats} before {found}"))
+            }
+        };
+        self.fail(d.with_label("nothing here"))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn bad_separator(&mut self, b: Bracket) -> Fail {
+        if self.is(&Tok::Semi) {
+            let d =
+                syntax(self.here(), "a vector needs its components separated by spaces or commas, not `;`")
+                    .with_label("use `,` or a space")
+                    .with_note("rows separated by `;` are for matrices `[a b; c d]`");
+            return self.fail(d);
+        }
+        let close = b.close_str();
+        let what = if b == Bracket::Square {
+            format!("`,`, `;`, a space or `{close}` after a matrix entry")
+        } else {
+            format!("`,`, a space or `{close}` after a vector component")
+        };
+        self.expected(&what)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn ragged_rows(first: &[Node], bad: &[Node]) -> Diagnostic {
+    let span = |r: &[Node]| r[0].e.span.to(r[r.len() - 1].e.span);
+    let entries = |n: usize| if n == 1 { "1 entry".to_string() } else { format!("{n} entries") };
+    syntax(
+        span(bad),
+        format!(
+            "the rows of this matrix have different lengths: this row has {}, the first has {}",
+            entries(bad.len()),
+            entries(first.len())
+        ),
+    )
+    .with_label("row of a different length")
+    .with_secondary(span(first), "first row")
+}

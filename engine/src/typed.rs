@@ -1,0 +1,291 @@
+//! Typed expressions: a flat, hash-consed DAG of operations whose shapes are known.
+//!
+//! Children are [`Id`]s into one `Vec` (egg's `RecExpr` shape), so a subexpression written twice,
+//! or a definition used by twenty claims, is one node and is expanded once. Ids are created
+//! children-first, so ascending id order is a topological order: evaluation is a loop, never a
+//! recursion whose depth the input controls.
+//!
+//! ```text
+//! q ∘ x' ∘ q̄     #0 Sym(q0) … #3 Sym(q3)   #4 MakeVec[#1 #2 #3]   #5 MakeQuat(#0, #4)
+//!                #10 MakeQuat(x'…)          #11 Hamilton(#5, #10)   #12 Conj(#5)
+//!                #13 Hamilton(#11, #12)
+//! ```
+
+use std::collections::HashMap;
+use std::rc::Rc;
+
+use crate::algebra::{LimitExceeded, Poly, Rational, Var};
+use crate::diag::Span;
+use crate::value::{Bounds, Shape, Value};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Id(pub u32);
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Op {
+    Const(Rational),
+    Sym(Var),
+    /// The quaternion unit 1, i, j or k.
+    Unit(u8),
+    Identity,
+    Add(Id, Id),
+    Sub(Id, Id),
+    Neg(Id),
+    /// Scalar (first) times anything.
+    Scale(Id, Id),
+    /// Anything divided by a scalar.
+    Div(Id, Id),
+    Hamilton(Id, Id),
+    Dot(Id, Id),
+    Cross(Id, Id),
+    /// Matrix/vector/row products of compatible shapes.
+    MatMul(Id, Id),
+    Pow(Id, u32),
+    Inverse(Id),
+    Conj(Id),
+    VecPart(Id),
+    ScalarPart(Id),
+    Component(Id, u8),
+    MakeQuat(Id, Id),
+    MakeVec([Id; 3]),
+    MakeMat(Box<[Id; 9]>),
+    Transpose(Id),
+    Skew(Id),
+    Norm2(Id),
+    Trace(Id),
+    Det(Id),
+    /// The matrix of the linear map `vars ↦ expr` (the coefficients of `expr` in `vars`).
+    LinearMap {
+        expr: Id,
+        vars: [Var; 3],
+    },
+}
+
+#[derive(Clone, Debug)]
+pub struct Node {
+    pub op: Op,
+    pub shape: Shape,
+    /// Where the node was first written (for errors found while evaluating).
+    pub span: Span,
+}
+
+/// Why evaluating a node failed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum EvalError {
+    Limit {
+        span: Span,
+        what: LimitExceeded,
+    },
+    /// `let R such that 𝐱 = R 𝐯` where 𝐱 is not linear in 𝐯.
+    NotLinear {
+        span: Span,
+        entry: usize,
+        detail: String,
+    },
+}
+
+#[derive(Default)]
+pub struct Program {
+    nodes: Vec<Node>,
+    index: HashMap<Op, Id>,
+    memo: Vec<Option<Result<Rc<Value>, EvalError>>>,
+}
+
+impl Program {
+    pub fn node(&self, id: Id) -> &Node {
+        &self.nodes[id.0 as usize]
+    }
+
+    pub fn shape(&self, id: Id) -> Shape {
+        self.node(id).shape
+    }
+
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// Adds a node, or returns the existing one for the same operation.
+    pub fn add(&mut self, op: Op, shape: Shape, span: Span) -> Id {
+        if let Some(&id) = self.index.get(&op) {
+            return id;
+        }
+        let id = Id(self.nodes.len() as u32);
+        self.index.insert(op.clone(), id);
+        self.nodes.push(Node { op, shape, span });
+        id
+    }
+
+    /// The value of a node, evaluating what it needs in topological (ascending id) order.
+    pub fn eval(&mut self, root: Id, bounds: Bounds) -> Result<Rc<Value>, EvalError> {
+        self.memo.resize(self.nodes.len(), None);
+        if let Some(done) = &self.memo[root.0 as usize] {
+            return done.clone();
+        }
+        // Mark what the root needs and is not known yet, without recursion.
+        let mut needed = vec![false; root.0 as usize + 1];
+        let mut stack = vec![root];
+        while let Some(id) = stack.pop() {
+            let i = id.0 as usize;
+            if needed[i] || self.memo[i].is_some() {
+                continue;
+            }
+            needed[i] = true;
+            for_each_child(&self.nodes[i].op, |c| stack.push(c));
+        }
+        for i in 0..needed.len() {
+            if needed[i] {
+                let result = self.eval_node(i, bounds);
+                self.memo[i] = Some(result);
+            }
+        }
+        self.memo[root.0 as usize].clone().expect("root was evaluated")
+    }
+
+    fn get(&self, id: Id) -> Result<Rc<Value>, EvalError> {
+        self.memo[id.0 as usize].clone().expect("children are evaluated before parents")
+    }
+
+    fn eval_node(&self, i: usize, bd: Bounds) -> Result<Rc<Value>, EvalError> {
+        let node = &self.nodes[i];
+        let span = node.span;
+        let lim = |what| EvalError::Limit { span, what };
+        let v = |id: Id| self.get(id);
+        let value = match &node.op {
+            Op::Const(c) => Value::constant(c.clone()),
+            Op::Sym(var) => Value::scalar(Poly::var(*var)),
+            Op::Unit(axis) => Value::quaternion_unit(*axis as usize),
+            Op::Identity => Value::identity(),
+            Op::Add(a, b) => v(*a)?.add(&*v(*b)?, bd).map_err(lim)?,
+            Op::Sub(a, b) => v(*a)?.sub(&*v(*b)?, bd).map_err(lim)?,
+            Op::Neg(a) => v(*a)?.neg(),
+            Op::Scale(s, a) => v(*a)?.scale(&*v(*s)?, bd).map_err(lim)?,
+            Op::Div(a, s) => v(*a)?.div(&*v(*s)?, bd).map_err(lim)?,
+            Op::Hamilton(a, b) => Value::hamilton(&*v(*a)?, &*v(*b)?, bd).map_err(lim)?,
+            Op::Dot(a, b) => Value::dot(&*v(*a)?, &*v(*b)?, bd).map_err(lim)?,
+            Op::Cross(a, b) => Value::cross(&*v(*a)?, &*v(*b)?, bd).map_err(lim)?,
+            Op::MatMul(a, b) => Value::matmul(&*v(*a)?, &*v(*b)?, bd).map_err(lim)?,
+            Op::Pow(a, e) => v(*a)?.pow(*e, bd).map_err(lim)?,
+            Op::Inverse(a) => v(*a)?.inverse(bd).map_err(lim)?,
+            Op::Conj(a) => v(*a)?.conj(),
+            Op::VecPart(a) => v(*a)?.vector_part(),
+            Op::ScalarPart(a) => v(*a)?.scalar_part(),
+            Op::Component(a, k) => v(*a)?.component(*k as usize),
+            Op::MakeQuat(s, w) => assemble(Shape::Quaternion, &[v(*s)?, v(*w)?], bd).map_err(lim)?,
+            Op::MakeVec(ids) => {
+                let parts = ids.iter().map(|&c| v(c)).collect::<Result<Vec<_>, _>>()?;
+                assemble(Shape::Vector, &parts, bd).map_err(lim)?
+            }
+            Op::MakeMat(ids) => {
+                let parts = ids.iter().map(|&c| v(c)).collect::<Result<Vec<_>, _>>()?;
+                assemble(Shape::Matrix, &parts, bd).map_err(lim)?
+            }
+            Op::Transpose(a) => v(*a)?.transpose(),
+            Op::Skew(a) => v(*a)?.skew(),
+            Op::Norm2(a) => v(*a)?.norm2(bd).map_err(lim)?,
+            Op::Trace(a) => v(*a)?.trace(),
+            Op::Det(a) => v(*a)?.det(bd).map_err(lim)?,
+            Op::LinearMap { expr, vars } => linear_map(&*v(*expr)?, vars, span)?,
+        };
+        Ok(Rc::new(value))
+    }
+}
+
+fn for_each_child(op: &Op, mut f: impl FnMut(Id)) {
+    match op {
+        Op::Const(_) | Op::Sym(_) | Op::Unit(_) | Op::Identity => {}
+        Op::Neg(a)
+        | Op::Pow(a, _)
+        | Op::Inverse(a)
+        | Op::Conj(a)
+        | Op::VecPart(a)
+        | Op::ScalarPart(a)
+        | Op::Component(a, _)
+        | Op::Transpose(a)
+        | Op::Skew(a)
+        | Op::Norm2(a)
+        | Op::Trace(a)
+        | Op::Det(a)
+        | Op::LinearMap { expr: a, .. } => f(*a),
+        Op::Add(a, b)
+        | Op::Sub(a, b)
+        | Op::Scale(a, b)
+        | Op::Div(a, b)
+        | Op::Hamilton(a, b)
+        | Op::Dot(a, b)
+        | Op::Cross(a, b)
+        | Op::MatMul(a, b)
+        | Op::MakeQuat(a, b) => {
+            f(*a);
+            f(*b)
+        }
+        Op::MakeVec(ids) => ids.iter().copied().for_each(f),
+        Op::MakeMat(ids) => ids.iter().copied().for_each(f),
+    }
+}
+
+/// Concatenates the entries of the parts over one common denominator: the product of the
+/// distinct denominators, each part multiplied by the others' (almost always all are 1).
+fn assemble(shape: Shape, parts: &[Rc<Value>], bd: Bounds) -> Result<Value, LimitExceeded> {
+    let mut distinct: Vec<&Poly> = Vec::new();
+    for p in parts {
+        if !distinct.contains(&&p.den) {
+            distinct.push(&p.den);
+        }
+    }
+    let product = |skip: Option<&Poly>| -> Result<Poly, LimitExceeded> {
+        let mut d = Poly::one();
+        for q in distinct.iter().filter(|q| Some(**q) != skip) {
+            d = d.checked_mul(q, bd.max_degree, bd.max_terms)?;
+        }
+        Ok(d)
+    };
+    let mut num = Vec::with_capacity(shape.len());
+    for p in parts {
+        let cofactor = product(Some(&p.den))?;
+        for n in &p.num {
+            num.push(n.checked_mul(&cofactor, bd.max_degree, bd.max_terms)?);
+        }
+    }
+    Ok(Value { shape, num, den: product(None)? })
+}
+
+fn linear_map(value: &Value, vars: &[Var; 3], span: Span) -> Result<Value, EvalError> {
+    let mut num = Vec::with_capacity(9);
+    for (entry, p) in value.num.iter().enumerate() {
+        let mut rest = p.clone();
+        for &v in vars {
+            match rest.linear_in(v) {
+                Some((coeff, r)) => {
+                    if coeff.vars().iter().any(|w| vars.contains(w)) {
+                        return Err(EvalError::NotLinear {
+                            span,
+                            entry,
+                            detail: "it has a product of two of the variables".to_string(),
+                        });
+                    }
+                    num.push(coeff);
+                    rest = r;
+                }
+                None => {
+                    return Err(EvalError::NotLinear {
+                        span,
+                        entry,
+                        detail: "it has a square or higher power of one of the variables".to_string(),
+                    });
+                }
+            }
+        }
+        if !rest.is_zero() {
+            return Err(EvalError::NotLinear {
+                span,
+                entry,
+                detail: "it has terms free of the variables (the map is not homogeneous)".to_string(),
+            });
+        }
+    }
+    Ok(Value { shape: Shape::Matrix, num, den: value.den.clone() })
+}

@@ -1,0 +1,873 @@
+//! The lexer and parser of the derivation language, case by case.
+//!
+//! Each case is one line: `check(input, tree)` parses `input`, insists on no diagnostics and
+//! compares the tree printed as an S-expression; `check_err(input, message, "line:col")` insists
+//! on a diagnostic whose message contains `message` and that starts at `line:col`.
+//!
+//! The S-expressions: `(claim a b)`, `(let PAT e…)`, `(let-such-that R lhs rhs)`,
+//! `(assume a b)`, `(symbols a b)`, `(prose "…")`, `(erratum (printed S) (reading S) "…")`;
+//! a label prints as `[A.38] ` before its statement. Expressions: numbers and names as they are,
+//! `(add a b)`, `(sub …)`, `(juxt …)`, `(star …)`, `(compose …)`, `(dot …)`, `(cross …)`,
+//! `(div …)`, `(cross-chain a b c)`, `(neg e)`, `(paren e)`, `(tuple a b)`, `(vec a b c)`,
+//! `(mat (a b) (c d))`, `(call f a b)`, `(pow e n)`, `(T e)` (transpose), `(bar e)`
+//! (conjugate), `(abs e)`. Patterns: `p`, `(quat s v)`, `(vecpat a b c)`.
+
+use std::time::{Duration, Instant};
+
+use versor_engine::Limits;
+use versor_engine::diag::Diagnostic;
+use versor_engine::syntax::ast::*;
+use versor_engine::syntax::parse;
+
+// ---- the S-expression printer ----------------------------------------------------------------
+
+fn sx(e: &Expr) -> String {
+    let list = |head: &str, items: &[&Expr]| {
+        let mut s = format!("({head}");
+        for i in items {
+            s.push(' ');
+            s.push_str(&sx(i));
+        }
+        s.push(')');
+        s
+    };
+    match &e.kind {
+        ExprKind::Num(n) => n.clone(),
+        ExprKind::Name(id) => id.name.clone(),
+        ExprKind::Paren(x) => list("paren", &[x]),
+        ExprKind::Neg(x) => list("neg", &[x]),
+        ExprKind::Binary { op, lhs, rhs, .. } => {
+            let head = match op {
+                BinOp::Add => "add",
+                BinOp::Sub => "sub",
+                BinOp::Juxt => "juxt",
+                BinOp::Star => "star",
+                BinOp::Compose => "compose",
+                BinOp::Dot => "dot",
+                BinOp::Cross => "cross",
+                BinOp::Div => "div",
+            };
+            list(head, &[lhs, rhs])
+        }
+        ExprKind::CrossChain { items, .. } => list("cross-chain", &items.iter().collect::<Vec<_>>()),
+        ExprKind::Call { func, args } => {
+            let mut s = format!("(call {}", func.name);
+            for a in args {
+                s.push(' ');
+                s.push_str(&sx(a));
+            }
+            s + ")"
+        }
+        ExprKind::Tuple(items) => list("tuple", &items.iter().collect::<Vec<_>>()),
+        ExprKind::VecLit(items) => list("vec", &items.iter().collect::<Vec<_>>()),
+        ExprKind::MatLit(rows) => {
+            let rows: Vec<String> = rows
+                .iter()
+                .map(|r| format!("({})", r.iter().map(sx).collect::<Vec<_>>().join(" ")))
+                .collect();
+            format!("(mat {})", rows.join(" "))
+        }
+        ExprKind::Pow { base, exp, .. } => format!("(pow {} {exp})", sx(base)),
+        ExprKind::Transpose(x) => list("T", &[x]),
+        ExprKind::Conj(x) => list("bar", &[x]),
+        ExprKind::Abs(x) => list("abs", &[x]),
+    }
+}
+
+fn sx_pattern(p: &Pattern) -> String {
+    match p {
+        Pattern::Name(id) => id.name.clone(),
+        Pattern::Quat { scalar, vector, .. } => {
+            format!("(quat {} {})", sx_pattern(scalar), sx_pattern(vector))
+        }
+        Pattern::Vector { items, .. } => {
+            let items: Vec<String> = items.iter().map(sx_pattern).collect();
+            format!("(vecpat {})", items.join(" "))
+        }
+    }
+}
+
+fn sx_stmt(s: &Stmt) -> String {
+    let exprs = |es: &[Expr]| es.iter().map(sx).collect::<Vec<_>>().join(" ");
+    let body = match &s.kind {
+        StmtKind::Prose(t) => format!("(prose {t:?})"),
+        StmtKind::Symbols(ids) => {
+            let names: Vec<&str> = ids.iter().map(|i| i.name.as_str()).collect();
+            format!("(symbols {})", names.join(" "))
+        }
+        StmtKind::Let { pattern, chain } => format!("(let {} {})", sx_pattern(pattern), exprs(chain)),
+        StmtKind::LetSuchThat { name, lhs, rhs } => {
+            format!("(let-such-that {} {} {})", name.name, sx(lhs), sx(rhs))
+        }
+        StmtKind::Assume { lhs, rhs } => format!("(assume {} {})", sx(lhs), sx(rhs)),
+        StmtKind::Claim(chain) => format!("(claim {})", exprs(chain)),
+        StmtKind::Erratum(e) => {
+            let printed = e.printed.as_ref().map_or("none".to_string(), sx_stmt);
+            format!("(erratum (printed {printed}) (reading {}) {:?})", sx_stmt(&e.reading), e.reason)
+        }
+    };
+    match &s.label {
+        Some(l) => format!("[{}] {body}", l.text),
+        None => body,
+    }
+}
+
+fn sx_file(f: &File) -> String {
+    f.stmts.iter().map(sx_stmt).collect::<Vec<_>>().join("\n")
+}
+
+// ---- helpers -----------------------------------------------------------------------------------
+
+fn show(src: &str, diags: &[Diagnostic]) -> String {
+    versor_engine::diag::render("test.vsr", src, diags)
+}
+
+/// Parses with the default limits and insists on no diagnostics.
+fn parse_ok(src: &str) -> File {
+    let (file, diags) = parse(src, &Limits::default());
+    assert!(diags.is_empty(), "unexpected diagnostics for {src:?}:\n{}", show(src, &diags));
+    file
+}
+
+#[track_caller]
+fn check(src: &str, expected: &str) {
+    assert_eq!(sx_file(&parse_ok(src)), expected, "input: {src:?}");
+}
+
+fn at(src: &str, d: &Diagnostic) -> String {
+    let (line, col) = d.span.line_col(src);
+    format!("{line}:{col}")
+}
+
+/// Insists on a diagnostic containing `message` at `line:col` (and returns it).
+#[track_caller]
+fn check_err(src: &str, message: &str, expected_at: &str) -> Diagnostic {
+    let (_, diags) = parse(src, &Limits::default());
+    let found = diags.iter().find(|d| d.message.contains(message));
+    let Some(d) = found else {
+        panic!("no diagnostic containing {message:?} for {src:?}; got:\n{}", show(src, &diags));
+    };
+    assert_eq!(at(src, d), expected_at, "position of {:?} in {src:?}", d.message);
+    assert!(d.is_error());
+    d.clone()
+}
+
+/// Insists on exactly one diagnostic, a `limit` one naming `limit` with the how-to-raise note.
+#[track_caller]
+fn check_limit(src: &str, limits: &Limits, limit: &str) {
+    let started = Instant::now();
+    let (file, diags) = parse(src, limits);
+    assert!(started.elapsed() < Duration::from_secs(10), "too slow: {:?}", started.elapsed());
+    assert_eq!(diags.len(), 1, "{}", show(src, &diags));
+    let d = &diags[0];
+    assert_eq!(d.code, "limit");
+    assert!(d.message.contains(limit), "{}", d.message);
+    assert!(d.notes.contains(&Limits::how_to_raise(limit)), "{:?}", d.notes);
+    assert!(file.stmts.is_empty());
+}
+
+fn claim(src: &str) -> Vec<Expr> {
+    match parse_ok(src).stmts.remove(0).kind {
+        StmtKind::Claim(chain) => chain,
+        k => panic!("not a claim: {k:?}"),
+    }
+}
+
+fn text(src: &str, span: versor_engine::Span) -> &str {
+    &src[span.range()]
+}
+
+// ---- tokens: names and numbers --------------------------------------------------------------
+
+#[test]
+fn names_are_canonical() {
+    check("q₀ = q_0 = q0", "(claim q0 q0 q0)");
+    check("x′₁ = x'_1 = x_1' = x'1 = x′_1", "(claim x'1 x'1 x'1 x'1 x'1)");
+    check("x'' = x′′", "(claim x'' x'')");
+    check("**x**' = 𝐱' = 𝐱′", "(claim 𝐱' 𝐱' 𝐱')");
+    check("**q** = 𝐪", "(claim 𝐪 𝐪)");
+    check("**Q**₀ = 𝐐0", "(claim 𝐐0 𝐐0)");
+    check("θ = α₂", "(claim θ α2)");
+    check("such_that = dot' = dot1", "(claim such_that dot' dot1)");
+    check("x12 = x_12 = x₁₂", "(claim x12 x12 x12)");
+}
+
+#[test]
+fn a_subscript_ends_a_name() {
+    check("q0q3 = 2q1q2", "(claim (juxt q0 q3) (juxt (juxt 2 q1) q2))");
+    check("q0𝐱' = xy = θx", "(claim (juxt q0 𝐱') xy θx)");
+    // Bold and plain letters do not mix in one name: `R𝐱'` is R times 𝐱'.
+    check("R𝐱' = 𝐪x = **ab** = 𝐚𝐛", "(claim (juxt R 𝐱') (juxt 𝐪 x) 𝐚𝐛 𝐚𝐛)");
+}
+
+#[test]
+fn numbers() {
+    check("a = 2 = 0.5 = 10.25", "(claim a 2 0.5 10.25)");
+    // A `.` not followed by a digit is the dot product.
+    check("a = 2.b", "(claim a (dot 2 b))");
+}
+
+#[test]
+fn comments_and_blank_lines() {
+    check("# a comment\n\na = b # another\n\n   \n# last", "(claim a b)");
+    check("a = b\r\nc = d\r\n", "(claim a b)\n(claim c d)");
+}
+
+// ---- operators and precedence ---------------------------------------------------------------
+
+#[test]
+fn operator_spellings() {
+    check(
+        "a • b = a · b = a ⋅ b = a . b = a.b = a dot b",
+        &format!("(claim {})", ["(dot a b)"; 6].join(" ")),
+    );
+    check("a × b = a cross b", "(claim (cross a b) (cross a b))");
+    check("a − b = a - b", "(claim (sub a b) (sub a b))");
+    check("a + b = a ∘ b", "(claim (add a b) (compose a b))");
+    check("a * b = a / b", "(claim (star a b) (div a b))");
+    check("−a = -a", "(claim (neg a) (neg a))");
+}
+
+#[test]
+fn precedence_ladder() {
+    check("a + b • c = a • b × c", "(claim (add a (dot b c)) (dot a (cross b c)))");
+    check("a × b ∘ c = a ∘ -b", "(claim (cross a (compose b c)) (compose a (neg b)))");
+    check("-a ∘ b = -a b", "(claim (compose (neg a) b) (neg (juxt a b)))");
+    check("a - b - c = a / b * c", "(claim (sub (sub a b) c) (star (div a b) c))");
+    check("a • b • c = a b c", "(claim (dot (dot a b) c) (juxt (juxt a b) c))");
+    check("a * -b = -2²", "(claim (star a (neg b)) (neg (pow 2 2)))");
+    check("+a = - - a = --a", "(claim a (neg (neg a)) (neg (neg a)))");
+    check("a -b = a−b", "(claim (sub a b) (sub a b))");
+}
+
+#[test]
+fn precedence_of_the_target_terms() {
+    check("q0 𝐱' • 𝐪 + 𝐪 × 𝐱' • 𝐪 = 0", "(claim (add (dot (juxt q0 𝐱') 𝐪) (dot (cross 𝐪 𝐱') 𝐪)) 0)");
+    check("x = 2q0(𝐪 × 𝐱')", "(claim x (juxt (juxt 2 q0) (paren (cross 𝐪 𝐱'))))");
+}
+
+#[test]
+fn cross_chains() {
+    check("a × b × c = 0", "(claim (cross-chain a b c) 0)");
+    check("a × b × c × d = a cross b × c", "(claim (cross-chain a b c d) (cross-chain a b c))");
+    check("(a × b) × c = a × (b × c)", "(claim (cross (paren (cross a b)) c) (cross a (paren (cross b c))))");
+    check("a × −b × c = 0", "(claim (cross-chain a (neg b) c) 0)");
+    check(
+        "a × b ∘ c × d = a • b × c × d",
+        "(claim (cross-chain a (compose b c) d) (dot a (cross-chain b c d)))",
+    );
+}
+
+// ---- postfix ---------------------------------------------------------------------------------
+
+#[test]
+fn powers_and_transposes() {
+    check("q² = q^2 = q^(2)", "(claim (pow q 2) (pow q 2) (pow q 2))");
+    check("q⁻¹ = q^-1 = q^−1 = q^(−1) = q^(-1)", &format!("(claim {})", ["(pow q -1)"; 5].join(" ")));
+    check("q²³ = q^23", "(claim (pow q 23) (pow q 23))");
+    check("Rᵀ = R^T", "(claim (T R) (T R))");
+    check("x^2^3 = x²³", "(claim (pow (pow x 2) 3) (pow x 23))");
+    check("q0² = x'² = |q|²", "(claim (pow q0 2) (pow x' 2) (pow (abs q) 2))");
+    check("(a b)ᵀ = [a b]^T", "(claim (T (paren (juxt a b))) (T (mat (a b))))");
+}
+
+#[test]
+fn conjugate_bars() {
+    // U+0304 (macron) and U+0305 (overline), after a name or a closing bracket.
+    check("q\u{304} = q\u{305}", "(claim (bar q) (bar q))");
+    check("p ∘ q̄ = (p q)\u{305}", "(claim (compose p (bar q)) (bar (paren (juxt p q))))");
+    check("q̄ᵀ = q0̄ = 𝐪̄²", "(claim (T (bar q)) (bar q0) (pow (bar 𝐪) 2))");
+}
+
+#[test]
+fn builtin_calls() {
+    check("conj(q) = vec(q) = scalar(q)", "(claim (call conj q) (call vec q) (call scalar q))");
+    check("dot(a, b) = cross(a, b)", "(claim (call dot a b) (call cross a b))");
+    check(
+        "skew(v) = transpose(R) = norm2(q) = inv(q)",
+        "(claim (call skew v) (call transpose R) (call norm2 q) (call inv q))",
+    );
+    check("outer(a, b) = trace(R) + det(R)", "(claim (call outer a b) (add (call trace R) (call det R)))");
+    // Only builtin names, and only with the `(` right after the name.
+    check("q0(q) = conj (q)", "(claim (juxt q0 (paren q)) (juxt conj (paren q)))");
+    check("2conj(q) = -dot(a, b)", "(claim (juxt 2 (call conj q)) (neg (call dot a b)))");
+    // In operator position `dot` and `cross` are infix, even before a `(`.
+    check("a dot(b) = a cross(b)", "(claim (dot a (paren b)) (cross a (paren b)))");
+}
+
+// ---- brackets ----------------------------------------------------------------------------------
+
+#[test]
+fn parens_and_tuples() {
+    check("(a) = (a, b) = (a, b, c)", "(claim (paren a) (tuple a b) (tuple a b c))");
+    check("((a)) = ((a, b), c)", "(claim (paren (paren a)) (tuple (tuple a b) c))");
+}
+
+#[test]
+fn vectors() {
+    check("<a b c> = ⟨a, b, c⟩ = <a,b,c> = ⟨a b, c⟩", &format!("(claim {})", ["(vec a b c)"; 4].join(" ")));
+    check("<a> = ⟨2q0q3 q1⟩", "(claim (vec a) (vec (juxt (juxt 2 q0) q3) q1))");
+    check("<(a b) c> = <a(b) (c)>", "(claim (vec (paren (juxt a b)) c) (vec (juxt a (paren b)) (paren c)))");
+    check("<a\n  b> = v", "(claim (vec a b) v)");
+}
+
+#[test]
+fn matlab_entry_rule() {
+    check("v = <-q1 -q2 -q3>", "(claim v (vec (neg q1) (neg q2) (neg q3)))");
+    check("v = <-q1 - q2 - q3>", "(claim v (vec (sub (sub (neg q1) q2) q3)))");
+    check("v = <−q1 −q2 −q3>", "(claim v (vec (neg q1) (neg q2) (neg q3)))");
+    check("m = [a - b  c]", "(claim m (mat ((sub a b) c)))");
+    check("m = [a -b] = [a-b] = [a- b]", "(claim m (mat (a (neg b))) (mat ((sub a b))) (mat ((sub a b))))");
+    check("m = [a +b] = [a + b]", "(claim m (mat (a b)) (mat ((add a b))))");
+    check("m = [2q0q3 q1] = [2 q0]", "(claim m (mat ((juxt (juxt 2 q0) q3) q1)) (mat (2 q0)))");
+    check("m = [a ×b] = [a× b]", "(claim m (mat ((cross a b))) (mat ((cross a b))))");
+    check("m = [a, -b] = [(a -b)]", "(claim m (mat (a (neg b))) (mat ((paren (sub a b)))))");
+    check("v = <|a| |b|> = <|a||b|>", "(claim v (vec (abs a) (abs b)) (vec (juxt (abs a) (abs b))))");
+}
+
+#[test]
+fn matrices_and_rows() {
+    check("m = [a b; c d] = [a, b; c, d]", "(claim m (mat (a b) (c d)) (mat (a b) (c d)))");
+    check("m = [a b\n     c d]", "(claim m (mat (a b) (c d)))");
+    check("m = [a b;\n     c d]", "(claim m (mat (a b) (c d)))");
+    check("m = [\n  a b\n\n  c d\n]", "(claim m (mat (a b) (c d)))");
+    // A line ending in an operator continues the entry; a bracket inside restores the old rules.
+    check("m = [a +\n b]", "(claim m (mat ((add a b))))");
+    check("m = [(a\n b) c]", "(claim m (mat ((paren (juxt a b)) c)))");
+    check("m = [<a\n b> c]", "(claim m (mat ((vec a b) c)))");
+}
+
+#[test]
+fn absolute_values() {
+    check("|a| = |a + |b||", "(claim (abs a) (abs (add a (abs b))))");
+    check("|a||b| = 2|q|²", "(claim (juxt (abs a) (abs b)) (juxt 2 (pow (abs q) 2)))");
+    check("|(a |b|)| = x", "(claim (abs (paren (juxt a (abs b)))) x)");
+}
+
+// ---- statements ------------------------------------------------------------------------------
+
+#[test]
+fn labels_and_parenthesised_expressions() {
+    check("(A.38) a = b", "[A.38] (claim a b)");
+    check("(A.38u) a = b\n(K.1) c = d", "[A.38u] (claim a b)\n[K.1] (claim c d)");
+    check("(Eq2.10'b) a = b", "[Eq2.10'b] (claim a b)");
+    // Not labels: no space after, no digits after the dot, not at the start of the line.
+    check("(A.38)a = b", "(claim (juxt (paren (dot A 38)) a) b)");
+    check("(a.b) = c", "(claim (paren (dot a b)) c)");
+    check("(a + b) = c", "(claim (paren (add a b)) c)");
+    check("x = (A.1) y", "(claim x (juxt (paren (dot A 1)) y))");
+    let src = "  (A.38)   a = b";
+    let stmt = &parse_ok(src).stmts[0];
+    let label = stmt.label.as_ref().unwrap();
+    assert_eq!(text(src, label.span), "(A.38)");
+    assert_eq!(text(src, stmt.span), "(A.38)   a = b");
+}
+
+#[test]
+fn label_with_comment_right_after() {
+    check_err("(A.1)# note\n", "expected a statement after the label `(A.1)`, found end of line", "1:6");
+    check_err("(A.1)\na = b", "expected a statement after the label", "1:6");
+}
+
+#[test]
+fn claims() {
+    check("a = b = c = d", "(claim a b c d)");
+    check_err("a + b", "a statement needs `=`: write a claim `a = b`, or `let name = …`", "1:1");
+}
+
+#[test]
+fn prose() {
+    check("> free text, with (brackets and # hashes", "(prose \"free text, with (brackets and # hashes\")");
+    check(">  two spaces\n>no space\n>", "(prose \" two spaces\")\n(prose \"no space\")\n(prose \"\")");
+    check("> a @ \"b\na = b", "(prose \"a @ \\\"b\")\n(claim a b)");
+    check_err("(A.1) > text", "a label cannot be put on prose", "1:1");
+}
+
+#[test]
+fn symbols() {
+    check("symbols q0 q1 q2 q3", "(symbols q0 q1 q2 q3)");
+    check("symbol x\nsymbols a, b", "(symbols x)\n(symbols a b)");
+    check_err("symbols", "expected a name after `symbols`, found end of line", "1:8");
+    check_err("symbols a let", "`let` is a keyword and cannot be used as a name", "1:11");
+    check_err("symbols a + b", "expected a name, found `+`", "1:11");
+}
+
+#[test]
+fn lets() {
+    check("let p = q ∘ x'", "(let p (compose q x'))");
+    check("(A.12) let p = q ∘ x' = (q0 x'0, 𝐪)", "[A.12] (let p (compose q x') (tuple (juxt q0 x'0) 𝐪))");
+    check("let (p0, 𝐩) = p", "(let (quat p0 𝐩) p)");
+    check("let ((a, b), c) = x", "(let (quat (quat a b) c) x)");
+    check("let <a b c> = v\nlet ⟨a, b, c⟩ = v", "(let (vecpat a b c) v)\n(let (vecpat a b c) v)");
+    check("let <a b> = v", "(let (vecpat a b) v)");
+    check("let R such that q ∘ x = R 𝐱", "(let-such-that R (compose q x) (juxt R 𝐱))");
+    check_err("let = b", "expected a name", "1:5");
+    check_err("let such = b", "`such` is a keyword", "1:5");
+    check_err("let p q = b", "expected `=` or `such that` after the name, found `q`", "1:7");
+    check_err("let (a, b) such that x = y", "defines a single name", "1:5");
+    check_err("let R such that a = b = c", "takes exactly one `=`", "1:23");
+    check_err("let (a b) = x", "expected `,` in the quaternion pattern", "1:8");
+    check_err(
+        "let (a, b, c) = x",
+        "a quaternion pattern `(s, 𝐯)` has exactly two parts: expected `)`, found `,`",
+        "1:10",
+    );
+    check_err("let R\n  such that a = b", "expected a statement, found `such`", "2:3");
+    check_err("let <q0q1> = x", "separated by spaces or commas", "1:8");
+    check_err("let <> = x", "empty vector pattern", "1:5");
+}
+
+#[test]
+fn assumptions() {
+    check("(H.1) assume 𝐪 • 𝐪 = 1 - q0²", "[H.1] (assume (dot 𝐪 𝐪) (sub 1 (pow q0 2)))");
+    check_err("assume a = b = c", "`assume` takes exactly one `=`", "1:14");
+    check_err("assume a", "expected `=` in `assume lhs = rhs`, found end of line", "1:9");
+}
+
+#[test]
+fn keywords_are_reserved() {
+    check_err("a = let", "`let` is a keyword and cannot be used as a name", "1:5");
+    check_err("a = b such", "found `such`", "1:7");
+    check_err("a = dot", "expected an expression after `=`, found `dot`", "1:5");
+}
+
+// ---- statement ends ----------------------------------------------------------------------------
+
+#[test]
+fn continuation_lines() {
+    check("a = b +\n    c", "(claim a (add b c))");
+    for op in ["+", "-", "−", "*", "∘", "•", "·", "⋅", ".", "×", "/", "dot", "cross", "="] {
+        let src = format!("a = b {op}\n  c");
+        let (f, diags) = parse(&src, &Limits::default());
+        assert!(diags.is_empty() && f.stmts.len() == 1, "{op}: {}", show(&src, &diags));
+    }
+    check("a = b + # comment\n  c", "(claim a (add b c))");
+    check("a = b\n  = c\n\n  = d", "(claim a b c d)");
+    check("let p = (a,\n  b)", "(let p (tuple a b))");
+    check("a = b\nc = d", "(claim a b)\n(claim c d)");
+}
+
+#[test]
+fn continued_comma_is_reported() {
+    check_err("a = b,\n c = d", "found `,`", "1:6");
+}
+
+#[test]
+fn brackets_span_lines() {
+    check("a = (b\n + c)", "(claim a (paren (add b c)))");
+    // A blank line inside brackets is whitespace when the bracket closes before the next stop.
+    check("a = (b\n\n + c)", "(claim a (paren (add b c)))");
+    // A `>` at the start of a line can close a vector.
+    check("v = <a b\n>", "(claim v (vec a b))");
+}
+
+// ---- errata ----------------------------------------------------------------------------------
+
+const A21: &str =
+    "(A.21) printed x0(−𝐪) = 0\n       reading x'0 (−𝐪) = 0\n       erratum \"x₀ is printed for x′₀\"\n";
+
+#[test]
+fn erratum_block() {
+    check(
+        A21,
+        "[A.21] (erratum (printed (claim (juxt x0 (paren (neg 𝐪))) 0)) \
+         (reading [A.21] (claim (juxt x'0 (paren (neg 𝐪))) 0)) \"x₀ is printed for x′₀\")",
+    );
+}
+
+#[test]
+fn erratum_spans() {
+    let f = parse_ok(A21);
+    let stmt = &f.stmts[0];
+    let StmtKind::Erratum(e) = &stmt.kind else { panic!() };
+    assert_eq!(e.printed_text, "x0(−𝐪) = 0");
+    assert_eq!(text(A21, e.printed_span), "x0(−𝐪) = 0");
+    assert_eq!(text(A21, e.reason_span), "\"x₀ is printed for x′₀\"");
+    assert_eq!(text(A21, stmt.span), A21.trim_end());
+    assert_eq!(text(A21, e.reading.span), "x'0 (−𝐪) = 0");
+    // The printed statement's spans are offsets into the whole file.
+    let printed = e.printed.as_ref().unwrap();
+    assert_eq!(text(A21, printed.span), "x0(−𝐪) = 0");
+    let StmtKind::Claim(chain) = &printed.kind else { panic!() };
+    assert_eq!(text(A21, chain[0].span), "x0(−𝐪)");
+    assert!(e.printed_diagnostics.is_empty());
+}
+
+#[test]
+fn erratum_with_unbalanced_printed_form() {
+    let src = "(A.23) printed (a + b × c) × (−d) = (a × −d) + b × c × −d)\n\
+               reading (a + b × c) × (−d) = (a × −d) + (b × c) × −d\n\
+               erratum \"one `(` is missing\"";
+    let f = parse_ok(src);
+    let StmtKind::Erratum(e) = &f.stmts[0].kind else { panic!() };
+    assert_eq!(e.printed_diagnostics.len(), 1, "{}", show(src, &e.printed_diagnostics));
+    let d = &e.printed_diagnostics[0];
+    assert!(d.message.contains("unmatched `)`: this has one more `)` than `(`"), "{}", d.message);
+    let last = src.lines().next().unwrap().rfind(')').unwrap();
+    assert_eq!(d.span.range(), last..last + 1);
+    // The statement could still be built, without the extra `)`.
+    assert_eq!(
+        sx_stmt(e.printed.as_ref().unwrap()),
+        "(claim (cross (paren (add a (cross b c))) (paren (neg d))) \
+         (add (paren (cross a (neg d))) (cross-chain b c (neg d))))"
+    );
+    assert_eq!(
+        sx_stmt(&e.reading),
+        "[A.23] (claim (cross (paren (add a (cross b c))) (paren (neg d))) \
+         (add (paren (cross a (neg d))) (cross (paren (cross b c)) (neg d))))"
+    );
+}
+
+#[test]
+fn erratum_printed_forms_that_do_not_parse() {
+    let src = "(A.2) printed a @ b = # comment\nreading a = b\nerratum \"typo\"";
+    let f = parse_ok(src);
+    let StmtKind::Erratum(e) = &f.stmts[0].kind else { panic!() };
+    assert_eq!(e.printed_text, "a @ b =");
+    assert!(e.printed.is_none());
+    let msgs: Vec<&str> = e.printed_diagnostics.iter().map(|d| d.message.as_str()).collect();
+    assert!(msgs.contains(&"unexpected character `@`"), "{msgs:?}");
+    assert_eq!(at(src, &e.printed_diagnostics[0]), "1:17");
+
+    let src = "printed > a\nreading a = b\nerratum \"x\"";
+    let StmtKind::Erratum(e) = &parse_ok(src).stmts[0].kind else { panic!() };
+    assert!(e.printed.is_none() && e.printed_diagnostics[0].message.contains("not prose"));
+}
+
+#[test]
+fn erratum_reading_spans_lines_and_escapes() {
+    check(
+        "printed a = b\nreading a = b +\n  c\nerratum \"say \\\"c\\\" \\\\ too\"",
+        "(erratum (printed (claim a b)) (reading (claim a (add b c))) \"say \\\"c\\\" \\\\ too\")",
+    );
+    check(
+        "printed let p = q\nreading let p = q'\nerratum \"prime\"",
+        "(erratum (printed (let p q)) (reading (let p q')) \"prime\")",
+    );
+}
+
+#[test]
+fn erratum_errors() {
+    check_err(
+        "(A.1) printed a = b\n(A.2) c = d",
+        "expected a `reading` line after the `printed` line",
+        "1:1",
+    );
+    check_err("printed a = b\nreading a = c\n", "expected an `erratum \"…\"` line", "1:1");
+    check_err("reading a = b", "`reading` must follow a `printed` line", "1:1");
+    check_err("erratum \"x\"", "`erratum` must follow a `printed` line", "1:1");
+    check_err(
+        "printed a = b\nreading a = c\nerratum x",
+        "expected a string `\"…\"` after `erratum`, found `x`",
+        "3:9",
+    );
+    check_err("printed a = b\nreading a = c\nerratum \"x", "unterminated string", "3:9");
+    check_err("printed a = b\nreading a = c\nerratum \"\\n\"", "unknown escape `\\n`", "3:10");
+    check_err("printed\nreading a = c\nerratum \"x\"", "expected the printed form after `printed`", "1:1");
+    // The block is dropped but the next statement is not.
+    let (f, diags) = parse("(A.1) printed a = b\n(A.2) c = d", &Limits::default());
+    assert_eq!(diags.len(), 1);
+    assert_eq!(sx_file(&f), "[A.2] (claim c d)");
+}
+
+// ---- errors ------------------------------------------------------------------------------------
+
+#[test]
+fn error_messages_say_what_was_expected_and_found() {
+    check_err("a = b +", "expected an expression after `+`, found end of line", "1:8");
+    check_err("a = b +  # c", "expected an expression after `+`, found end of line", "1:8");
+    check_err("a = × b", "expected an expression after `=`, found `×`", "1:5");
+    check_err("= b", "expected an expression, found `=`", "1:1");
+    check_err("a = (b = c)", "expected `,` or `)`, found `=`", "1:8");
+    check_err("a = q^x", "expected an integer exponent or `T` after `^`, found `x`", "1:7");
+    check_err("a = q^2.5", "an exponent must be an integer, found `2.5`", "1:7");
+    check_err("a = 2\u{305}", "a combining overline must directly follow a name", "1:6");
+    check_err("a = q \u{305}", "a combining overline must directly follow a name", "1:7");
+    check_err("a = \"s\"", "expected an expression after `=`, found `\"s\"`", "1:5");
+    check_err("a = |b", "expected `|` to close the `|`, found end of line", "1:7");
+    check_err("a = ()", "empty parentheses", "1:5");
+    check_err("a = b ²'", "unexpected character `'`", "1:8");
+    check_err("a = ⁻x", "expected superscript digits after `⁻`", "1:5");
+}
+
+#[test]
+fn bracket_errors() {
+    let d = check_err("a = b)", "unmatched `)`: this has one more `)` than `(`", "1:6");
+    assert_eq!(d.span.range(), 5..6);
+    let d = check_err("a = (b + c", "unclosed `(`", "1:5");
+    assert_eq!(d.secondary.len(), 1, "the secondary label says where it should close");
+    assert_eq!(d.secondary[0].0.start, 10);
+    check_err("a = (b]", "mismatched `]`: expected `)` to close the `(`", "1:7");
+    check_err("a = [(b]", "unclosed `(`", "1:6");
+    check_err("a = b >", "unmatched `>`", "1:7");
+}
+
+#[test]
+fn unexpected_characters() {
+    check_err("a = b @ c", "unexpected character `@`", "1:7");
+    check_err("a = b ≤ c", "unexpected character `≤` (U+2264)", "1:7");
+    check_err("a = b_", "unexpected character `_`", "1:6");
+}
+
+#[test]
+fn entry_errors() {
+    check_err("a = <b; c>", "a vector needs its components separated by spaces or commas", "1:7");
+    check_err("a = <>", "empty vector", "1:5");
+    check_err("a = []", "empty matrix", "1:5");
+    check_err("a = <b,,c>", "expected a component after `,`, found `,`", "1:8");
+    check_err("a = <,c>", "empty entry", "1:6");
+    check_err("a = <b,>", "expected a component after `,`, found `>`", "1:8");
+    check_err("a = [b;;c]", "empty row", "1:8");
+    check_err("a = [b;]", "empty row", "1:7");
+    check_err("a = [b c; d]", "the rows of this matrix have different lengths", "1:11");
+    check_err("a = <b = c>", "expected `,`, a space or `>` after a vector component, found `=`", "1:8");
+}
+
+#[test]
+fn many_errors_in_one_file() {
+    let src = "(A.1) a = b +\n(A.2) c = d\n(A.3) e = (f\n(A.4) g = h\nx @ y = z\n(A.5) i = j)\nk";
+    let (f, diags) = parse(src, &Limits::default());
+    assert_eq!(sx_file(&f), "[A.2] (claim c d)\n[A.4] (claim g h)");
+    let got: Vec<String> = diags.iter().map(|d| format!("{} {}", at(src, d), d.message)).collect();
+    assert_eq!(
+        got,
+        [
+            "1:14 expected an expression after `+`, found end of line",
+            "3:11 unclosed `(`",
+            "5:3 unexpected character `@`",
+            "6:12 unmatched `)`: this has one more `)` than `(`",
+            "7:1 a statement needs `=`: write a claim `a = b`, or `let name = …`",
+        ]
+    );
+    assert!(diags.iter().all(|d| d.code == "syntax"));
+}
+
+#[test]
+fn recovery_inside_unclosed_brackets() {
+    // An unclosed bracket stops at a line starting with a label, a keyword or `>`, or at a blank line.
+    let cases = [
+        ("a = (b\n(A.2) c = d", "[A.2] (claim c d)"),
+        ("a = [b\nlet c = d", "(let c d)"),
+        ("a = (b\n> prose", "(prose \"prose\")"),
+        ("a = [b\n> prose", "(prose \"prose\")"),
+        ("a = (b\n\nc = d", "(claim c d)"),
+        ("a = ⟨b c\n\nc = d\n\ne = f", "(claim c d)\n(claim e f)"),
+    ];
+    for (src, expected) in cases {
+        let (f, diags) = parse(src, &Limits::default());
+        assert_eq!(sx_file(&f), expected, "{src:?}");
+        assert_eq!(diags.len(), 1, "{}", show(src, &diags));
+        assert!(diags[0].message.starts_with("unclosed"), "{}", diags[0].message);
+    }
+}
+
+#[test]
+fn rendered_diagnostics() {
+    let src = "a = (b + c\n";
+    let (_, diags) = parse(src, &Limits::default());
+    let out = show(src, &diags);
+    assert!(out.contains("error[syntax]: unclosed `(`"), "{out}");
+    assert!(out.contains("test.vsr:1:5"), "{out}");
+}
+
+// ---- limits ------------------------------------------------------------------------------------
+
+#[test]
+fn deep_nesting_is_a_limit_not_a_crash() {
+    let limits = Limits::default();
+    let n = 100_000;
+    check_limit(&"(".repeat(n), &limits, "max_nesting");
+    check_limit(&format!("a = {}b", "(".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = {}b{}", "(".repeat(n), ")".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = {}b", "-".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = {}b", "−".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = {}b", "[".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = {}b", "<".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = {}b", "|".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = {}b", "-[".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("let {} = b", "(".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = b{}", "^2".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = b{}", "\u{305}".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = b{}", "ᵀ".repeat(n)), &limits, "max_nesting");
+    // Long flat chains build deep trees too.
+    check_limit(&format!("a = b{}", " + b".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = b{}", " b".repeat(n)), &limits, "max_nesting");
+    // …but an unbracketed × chain is flat: it is the checker's business (`max_readings`).
+    let chain = claim(&format!("a = b{}", " × b".repeat(n)));
+    assert!(matches!(&chain[1].kind, ExprKind::CrossChain { items, .. } if items.len() == n + 1));
+}
+
+#[test]
+fn nesting_right_at_the_limit_parses() {
+    // 128 levels of every kind of bracket, on the test thread's ordinary stack.
+    let kinds = [("(", ")"), ("[", "]"), ("<", ">"), ("⟨", "⟩"), ("|", "|"), ("conj(", ")"), ("(a, ", ")")];
+    let (mut open, mut close) = (String::new(), String::new());
+    for i in 0..Limits::default().max_nesting {
+        let (o, c) = kinds[i % kinds.len()];
+        open.push_str(o);
+        close.insert_str(0, c);
+    }
+    let src = format!("x = {open}b{close}");
+    let (f, diags) = parse(&src, &Limits::default());
+    assert!(diags.is_empty(), "{}", show(&src, &diags));
+    assert_eq!(f.stmts.len(), 1);
+}
+
+#[test]
+fn nesting_limit_is_exact() {
+    let limits = Limits { max_nesting: 3, ..Limits::default() };
+    let (f, diags) = parse("a = (((b)))", &limits);
+    assert!(diags.is_empty() && f.stmts.len() == 1);
+    check_limit("a = ((((b))))", &limits, "max_nesting");
+    check_limit("a = ---b + c", &limits, "max_nesting");
+    check_limit("a = b + b + b + b + b", &limits, "max_nesting");
+    // Statements after the one over the limit are still parsed.
+    let (f, diags) = parse("a = ((((b))))\nc = d", &limits);
+    assert_eq!((diags.len(), sx_file(&f).as_str()), (1, "(claim c d)"));
+}
+
+#[test]
+fn many_unclosed_brackets_stay_fast() {
+    let src = "a = (b\n\n".repeat(20_000);
+    let started = Instant::now();
+    let (f, diags) = parse(&src, &Limits::default());
+    assert!(started.elapsed() < Duration::from_secs(10), "{:?}", started.elapsed());
+    assert_eq!((f.stmts.len(), diags.len()), (0, 20_000));
+}
+
+#[test]
+fn number_and_exponent_limits() {
+    let limits = Limits::default();
+    let ok = format!("a = {}", "9".repeat(60));
+    assert_eq!(parse(&ok, &limits).1, vec![]);
+    check_limit(&format!("a = {}", "9".repeat(61)), &limits, "max_number_digits");
+    check_limit(&format!("a = {}.5", "9".repeat(60)), &limits, "max_number_digits");
+    check_limit("a = x^99999999999999999999", &limits, "max_exponent");
+    check_limit("a = x^(-99999999999999999999)", &limits, "max_exponent");
+    check_limit("a = x⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹⁹", &limits, "max_exponent");
+    check(
+        "a = x^9223372036854775807 = x^-9223372036854775808",
+        "(claim a (pow x 9223372036854775807) (pow x -9223372036854775808))",
+    );
+}
+
+// ---- spans -------------------------------------------------------------------------------------
+
+#[test]
+fn binary_spans() {
+    let src = "a = q0 + 𝐪 × 𝐱'";
+    let chain = claim(src);
+    let ExprKind::Binary { op: BinOp::Add, op_span, rhs, .. } = &chain[1].kind else { panic!() };
+    assert_eq!(text(src, chain[1].span), "q0 + 𝐪 × 𝐱'");
+    assert_eq!(text(src, *op_span), "+");
+    let ExprKind::Binary { op: BinOp::Cross, op_span, .. } = &rhs.kind else { panic!() };
+    assert_eq!(text(src, *op_span), "×");
+    assert_eq!(text(src, rhs.span), "𝐪 × 𝐱'");
+}
+
+#[test]
+fn juxtaposition_has_an_empty_operator_span() {
+    let src = "a = 2 q0(x)";
+    let chain = claim(src);
+    let ExprKind::Binary { op: BinOp::Juxt, op_span, lhs, rhs } = &chain[1].kind else { panic!() };
+    assert_eq!(op_span.start, op_span.end);
+    assert_eq!(op_span.start, rhs.span.start);
+    assert_eq!(text(src, rhs.span), "(x)");
+    assert_eq!(text(src, lhs.span), "2 q0");
+}
+
+#[test]
+fn other_spans() {
+    let src = "a = −q̄² × [b c] × ⟨d⟩ × |e|ᵀ";
+    let chain = claim(src);
+    let ExprKind::CrossChain { items, op_spans } = &chain[1].kind else { panic!() };
+    let texts: Vec<&str> = items.iter().map(|e| text(src, e.span)).collect();
+    assert_eq!(texts, ["−q̄²", "[b c]", "⟨d⟩", "|e|ᵀ"]);
+    assert!(op_spans.iter().all(|s| text(src, *s) == "×"));
+    let ExprKind::Neg(pow) = &items[0].kind else { panic!() };
+    let ExprKind::Pow { base, exp_span, .. } = &pow.kind else { panic!() };
+    assert_eq!((text(src, base.span), text(src, *exp_span)), ("q̄", "²"));
+    let src = "a = x^(−12)";
+    let ExprKind::Pow { exp_span, .. } = &claim(src)[1].kind else { panic!() };
+    assert_eq!(text(src, *exp_span), "(−12)");
+    let src = "let (p0, <a b>) = x";
+    let StmtKind::Let { pattern, .. } = &parse_ok(src).stmts[0].kind else { panic!() };
+    assert_eq!(text(src, pattern.span()), "(p0, <a b>)");
+}
+
+// ---- real lines of the target input --------------------------------------------------------
+
+#[test]
+fn target_line_a24() {
+    check(
+        "(A.24) p ∘ q̄ = (−q0(𝐪 • 𝐱') + q0𝐱' • 𝐪 + 𝐪 × 𝐱' • 𝐪, q0(q0𝐱' + 𝐪 × 𝐱') + (q0𝐱' × −𝐪) + (𝐪 × 𝐱' × −𝐪) + 𝐪(𝐪 • 𝐱'))",
+        "[A.24] (claim (compose p (bar q)) (tuple \
+         (add (add (neg (juxt q0 (paren (dot 𝐪 𝐱')))) (dot (juxt q0 𝐱') 𝐪)) (dot (cross 𝐪 𝐱') 𝐪)) \
+         (add (add (add (juxt q0 (paren (add (juxt q0 𝐱') (cross 𝐪 𝐱')))) (paren (cross (juxt q0 𝐱') (neg 𝐪)))) \
+         (paren (cross-chain 𝐪 𝐱' (neg 𝐪)))) (juxt 𝐪 (paren (dot 𝐪 𝐱'))))))",
+    );
+}
+
+#[test]
+fn target_matrix_a38() {
+    let src = "(A.38) R = [q0² + q1² − q2² − q3²   −2q0q3 + 2q1q2   2q0q2 + 2q1q3;\n\
+               \x20           2q0q3 + 2q1q2   q0² − q1² + q2² − q3²   −2q0q1 + 2q2q3;\n\
+               \x20           −2q0q2 + 2q1q3   2q0q1 + 2q2q3   q0² − q1² − q2² + q3²]";
+    let sq = |q: &str| format!("(pow {q} 2)");
+    let two = |a: &str, b: &str| format!("(juxt (juxt 2 {a}) {b})");
+    let sum4 = |o1: &str, o2: &str, o3: &str| {
+        format!("({o3} ({o2} ({o1} {} {}) {}) {})", sq("q0"), sq("q1"), sq("q2"), sq("q3"))
+    };
+    let row1 = format!(
+        "({} (add (neg {}) {}) (add {} {}))",
+        sum4("add", "sub", "sub"),
+        two("q0", "q3"),
+        two("q1", "q2"),
+        two("q0", "q2"),
+        two("q1", "q3")
+    );
+    let row2 = format!(
+        "((add {} {}) {} (add (neg {}) {}))",
+        two("q0", "q3"),
+        two("q1", "q2"),
+        sum4("sub", "add", "sub"),
+        two("q0", "q1"),
+        two("q2", "q3")
+    );
+    let row3 = format!(
+        "((add (neg {}) {}) (add {} {}) {})",
+        two("q0", "q2"),
+        two("q1", "q3"),
+        two("q0", "q1"),
+        two("q2", "q3"),
+        sum4("sub", "sub", "add")
+    );
+    check(src, &format!("[A.38] (claim R (mat {row1} {row2} {row3}))"));
+}
+
+// ---- robustness ------------------------------------------------------------------------------
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+
+    /// Whatever the input: no panic, and every span is inside the text on character boundaries.
+    #[test]
+    fn never_panics_and_spans_are_in_bounds(
+        src in "([a-z0-9 ()\\[\\]<>⟨⟩|+−*×•∘/^=,;.'′\"#²⁻ᵀ𝐪_\u{304}\n-]|\\(A\\.1\\) |printed |reading |erratum |let |> ){0,40}"
+    ) {
+        let (file, diags) = parse(&src, &Limits::default());
+        let ok = |s: versor_engine::Span| {
+            s.start <= s.end && (s.end as usize) <= src.len()
+                && src.is_char_boundary(s.start as usize) && src.is_char_boundary(s.end as usize)
+        };
+        for d in &diags {
+            proptest::prop_assert!(ok(d.span), "{:?} in {:?}", d, src);
+            for (s, _) in &d.secondary {
+                proptest::prop_assert!(ok(*s), "{:?} in {:?}", d, src);
+            }
+        }
+        for s in &file.stmts {
+            proptest::prop_assert!(ok(s.span), "{:?} in {:?}", s, src);
+        }
+    }
+}
