@@ -1,1 +1,402 @@
-//! Batches (to be written).
+//! Batch conversion: many quaternions to many rotation matrices with the generated
+//! [`kernels`](crate::kernels), in the two memory layouts batches come in.
+//!
+//! This module holds:
+//! - **array-of-structs** (AoS) loops over `&[[T; 4]]` into `&mut [[[T; 3]; 3]]` (rows):
+//!   [`rotation_unit_aos`], [`rotation_normalised_aos`], [`rotation_homogeneous_aos`] with
+//!   scalar-first input `[w, x, y, z]`, and [`rotation_unit_aos_xyzw`] for scalar-last input
+//!   `[x, y, z, w]` (the storage order of nalgebra and glam);
+//! - **structure-of-arrays** (SoA) loops, one slice per component: the input [`QuatSoa`], the
+//!   output [`MatSoa`] (nine slices, row-major entry `k = 3 * i + j`), and
+//!   [`rotation_unit_soa`], [`rotation_normalised_soa`], [`rotation_homogeneous_soa`];
+//! - [`LengthMismatch`], the only error: every function checks all lengths first and returns it
+//!   without writing anything; none of them panics.
+//!
+//! Each function computes, element by element, exactly what the kernel of the same name computes
+//! (same operations, same rounding), so a batch result equals the per-element result bit for bit.
+//!
+//! ## Performance
+//!
+//! Prefer SoA when the data can live that way: its loop is a plain map of four input streams to
+//! nine output streams, which LLVM vectorises to full-width SIMD (8 × f32 with AVX, 4 × f32 with
+//! SSE2) with no shuffles. The AoS loop has to gather and scatter the interleaved components, so
+//! it vectorises poorly and runs at roughly the speed of a scalar loop. Out of cache both are
+//! limited by memory bandwidth (16 bytes read and 36 written per f32 element).
+//!
+//! The loops carry no bounds checks: every slice is re-sliced to the common length `n` before the
+//! loop, so the optimiser can prove each index in range.
+
+use core::fmt;
+
+use crate::{Real, kernels};
+
+/// The error of every batch function: two of its slices differ in length.
+///
+/// `expected` is the length of the first input slice (`q`, or `q.w` for SoA), `found` the length
+/// of the first slice — input or output, in declaration order — that differs from it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LengthMismatch {
+    /// The length of the first input slice, which every other slice must have.
+    pub expected: usize,
+    /// The length of the first slice that differs.
+    pub found: usize,
+}
+
+impl fmt::Display for LengthMismatch {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "batch length mismatch: expected {} elements, found a slice of {}",
+            self.expected, self.found
+        )
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for LengthMismatch {}
+
+/// A batch of quaternions as a structure of arrays: quaternion `i` is
+/// `[w[i], x[i], y[i], z[i]]` (scalar first). All four slices must have the same length.
+#[derive(Debug, Clone, Copy)]
+pub struct QuatSoa<'a, T> {
+    /// The scalar parts.
+    pub w: &'a [T],
+    /// The `i` components.
+    pub x: &'a [T],
+    /// The `j` components.
+    pub y: &'a [T],
+    /// The `k` components.
+    pub z: &'a [T],
+}
+
+/// A batch of 3 × 3 matrices as a structure of arrays: entry `(i, j)` (0-based row `i`, column
+/// `j`) of matrix `e` is `m[3 * i + j][e]`. All nine slices must have the input's length.
+#[derive(Debug)]
+pub struct MatSoa<'a, T> {
+    /// The nine entries, row-major: `m[0]` = (0,0), `m[1]` = (0,1), …, `m[8]` = (2,2).
+    pub m: [&'a mut [T]; 9],
+}
+
+#[inline(always)]
+fn check(expected: usize, found: usize) -> Result<(), LengthMismatch> {
+    if expected == found { Ok(()) } else { Err(LengthMismatch { expected, found }) }
+}
+
+/// The AoS loop shared by every kernel: a zip, so there is no index to check.
+#[inline(always)]
+fn aos<T: Copy>(
+    q: &[[T; 4]],
+    out: &mut [[[T; 3]; 3]],
+    kernel: impl Fn([T; 4]) -> [[T; 3]; 3],
+) -> Result<(), LengthMismatch> {
+    check(q.len(), out.len())?;
+    for (m, &qi) in out.iter_mut().zip(q) {
+        *m = kernel(qi);
+    }
+    Ok(())
+}
+
+/// The SoA loop shared by every kernel.
+///
+/// Loop shape: the thirteen slices are re-sliced to `n` and indexed by `i in 0..n`, so every
+/// bounds check folds away and the body is a straight map LLVM vectorises at full width. Explicit
+/// chunks of 8 and 16 elements (`chunks_exact` on all thirteen slices, an inner fixed-length loop
+/// and a scalar remainder) measured no faster in cache and the same out of cache (see
+/// `benches/batch.rs`), so the simple loop stays.
+#[inline(always)]
+fn soa<T: Copy>(
+    q: QuatSoa<'_, T>,
+    out: MatSoa<'_, T>,
+    kernel: impl Fn([T; 4]) -> [[T; 3]; 3],
+) -> Result<(), LengthMismatch> {
+    let n = q.w.len();
+    check(n, q.x.len())?;
+    check(n, q.y.len())?;
+    check(n, q.z.len())?;
+    for m in &out.m {
+        check(n, m.len())?;
+    }
+    let (w, x, y, z) = (&q.w[..n], &q.x[..n], &q.y[..n], &q.z[..n]);
+    let [m0, m1, m2, m3, m4, m5, m6, m7, m8] = out.m;
+    let (m0, m1, m2) = (&mut m0[..n], &mut m1[..n], &mut m2[..n]);
+    let (m3, m4, m5) = (&mut m3[..n], &mut m4[..n], &mut m5[..n]);
+    let (m6, m7, m8) = (&mut m6[..n], &mut m7[..n], &mut m8[..n]);
+    for i in 0..n {
+        let [[a0, a1, a2], [a3, a4, a5], [a6, a7, a8]] = kernel([w[i], x[i], y[i], z[i]]);
+        m0[i] = a0;
+        m1[i] = a1;
+        m2[i] = a2;
+        m3[i] = a3;
+        m4[i] = a4;
+        m5[i] = a5;
+        m6[i] = a6;
+        m7[i] = a7;
+        m8[i] = a8;
+    }
+    Ok(())
+}
+
+/// [`kernels::rotation_unit`] over a batch: `out[e]` is the rotation matrix (rows) of the unit
+/// quaternion `q[e] = [w, x, y, z]` (scalar first). Wrong for non-unit input, like the kernel.
+///
+/// # Errors
+/// [`LengthMismatch`] if `q.len() != out.len()`; nothing is written then.
+///
+/// ```
+/// let q = [[1.0f32, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]]; // identity, 180° about z
+/// let mut out = [[[0.0f32; 3]; 3]; 2];
+/// versor::batch::rotation_unit_aos(&q, &mut out).unwrap();
+/// assert_eq!(out[1], [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]]);
+/// ```
+pub fn rotation_unit_aos<T: Real>(q: &[[T; 4]], out: &mut [[[T; 3]; 3]]) -> Result<(), LengthMismatch> {
+    aos(q, out, kernels::rotation_unit)
+}
+
+/// [`kernels::rotation_unit`] over a batch stored scalar last: `out[e]` is the rotation matrix
+/// (rows) of the unit quaternion `q[e] = [x, y, z, w]`, the storage order of nalgebra and glam.
+///
+/// # Errors
+/// [`LengthMismatch`] if `q.len() != out.len()`; nothing is written then.
+pub fn rotation_unit_aos_xyzw<T: Real>(q: &[[T; 4]], out: &mut [[[T; 3]; 3]]) -> Result<(), LengthMismatch> {
+    aos(q, out, |[x, y, z, w]| kernels::rotation_unit([w, x, y, z]))
+}
+
+/// [`kernels::rotation_normalised`] over a batch: `out[e]` is the rotation matrix (rows) of any
+/// nonzero quaternion `q[e] = [w, x, y, z]`, i.e. `R(q) / |q|²`.
+///
+/// # Errors
+/// [`LengthMismatch`] if `q.len() != out.len()`; nothing is written then.
+pub fn rotation_normalised_aos<T: Real>(q: &[[T; 4]], out: &mut [[[T; 3]; 3]]) -> Result<(), LengthMismatch> {
+    aos(q, out, kernels::rotation_normalised)
+}
+
+/// [`kernels::rotation_homogeneous`] over a batch: `out[e]` is `|q|² · R(q)` (rows) for any
+/// quaternion `q[e] = [w, x, y, z]`.
+///
+/// # Errors
+/// [`LengthMismatch`] if `q.len() != out.len()`; nothing is written then.
+pub fn rotation_homogeneous_aos<T: Real>(
+    q: &[[T; 4]],
+    out: &mut [[[T; 3]; 3]],
+) -> Result<(), LengthMismatch> {
+    aos(q, out, kernels::rotation_homogeneous)
+}
+
+/// [`kernels::rotation_unit`] over a structure of arrays: matrix `e` of `out` is the rotation
+/// matrix of the unit quaternion `[q.w[e], q.x[e], q.y[e], q.z[e]]`. Wrong for non-unit input.
+///
+/// # Errors
+/// [`LengthMismatch`] unless all four input and nine output slices have the same length;
+/// nothing is written then.
+///
+/// ```
+/// use versor::batch::{MatSoa, QuatSoa, rotation_unit_soa};
+///
+/// let (w, x, y, z) = ([1.0f64, 0.0], [0.0, 1.0], [0.0, 0.0], [0.0, 0.0]); // identity, 180° about x
+/// let mut m = [[0.0f64; 2]; 9];
+/// let [m0, m1, m2, m3, m4, m5, m6, m7, m8] = &mut m;
+/// let out = MatSoa { m: [m0, m1, m2, m3, m4, m5, m6, m7, m8] };
+/// rotation_unit_soa(QuatSoa { w: &w, x: &x, y: &y, z: &z }, out).unwrap();
+/// assert_eq!([m[0][1], m[4][1], m[8][1]], [1.0, -1.0, -1.0]); // the diagonal of matrix 1
+/// ```
+pub fn rotation_unit_soa<T: Real>(q: QuatSoa<'_, T>, out: MatSoa<'_, T>) -> Result<(), LengthMismatch> {
+    soa(q, out, kernels::rotation_unit)
+}
+
+/// [`kernels::rotation_normalised`] over a structure of arrays: matrix `e` of `out` is
+/// `R(q) / |q|²` for the nonzero quaternion `[q.w[e], q.x[e], q.y[e], q.z[e]]`.
+///
+/// # Errors
+/// [`LengthMismatch`] unless all four input and nine output slices have the same length;
+/// nothing is written then.
+pub fn rotation_normalised_soa<T: Real>(q: QuatSoa<'_, T>, out: MatSoa<'_, T>) -> Result<(), LengthMismatch> {
+    soa(q, out, kernels::rotation_normalised)
+}
+
+/// [`kernels::rotation_homogeneous`] over a structure of arrays: matrix `e` of `out` is
+/// `|q|² · R(q)` for the quaternion `[q.w[e], q.x[e], q.y[e], q.z[e]]`.
+///
+/// # Errors
+/// [`LengthMismatch`] unless all four input and nine output slices have the same length;
+/// nothing is written then.
+pub fn rotation_homogeneous_soa<T: Real>(
+    q: QuatSoa<'_, T>,
+    out: MatSoa<'_, T>,
+) -> Result<(), LengthMismatch> {
+    soa(q, out, kernels::rotation_homogeneous)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type Kernel = fn([f64; 4]) -> [[f64; 3]; 3];
+    type AosFn = fn(&[[f64; 4]], &mut [[[f64; 3]; 3]]) -> Result<(), LengthMismatch>;
+    type SoaFn = fn(QuatSoa<'_, f64>, MatSoa<'_, f64>) -> Result<(), LengthMismatch>;
+
+    const N: usize = 37; // not a multiple of any vector width: exercises the remainder loop
+
+    /// A deterministic xorshift64* stream of values in [-1, 1).
+    fn sample(seed: u64) -> impl FnMut() -> f64 {
+        let mut s = seed;
+        move || {
+            s ^= s >> 12;
+            s ^= s << 25;
+            s ^= s >> 27;
+            let r = s.wrapping_mul(0x2545_f491_4f6c_dd1d);
+            (r >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// `N` quaternions, normalised when `unit`.
+    fn quats(seed: u64, unit: bool) -> [[f64; 4]; N] {
+        let mut r = sample(seed);
+        core::array::from_fn(|_| {
+            let q = [r(), r(), r(), r()];
+            let n = if unit { libm_sqrt(q.iter().map(|c| c * c).sum()) } else { 1.0 };
+            q.map(|c| c / n)
+        })
+    }
+
+    /// Newton's square root (no_std has no `f64::sqrt`); only used to normalise test data.
+    fn libm_sqrt(a: f64) -> f64 {
+        let mut x = if a > 1.0 { a } else { 1.0 };
+        for _ in 0..64 {
+            x = 0.5 * (x + a / x);
+        }
+        x
+    }
+
+    /// The nine SoA output slices over `buf`.
+    fn mat_soa(buf: &mut [[f64; N]; 9]) -> MatSoa<'_, f64> {
+        let [m0, m1, m2, m3, m4, m5, m6, m7, m8] = buf;
+        MatSoa { m: [m0, m1, m2, m3, m4, m5, m6, m7, m8] }
+    }
+
+    fn aos_equals_kernel(batch: AosFn, kernel: Kernel, unit: bool) {
+        let q = quats(1, unit);
+        let mut out = [[[f64::NAN; 3]; 3]; N];
+        batch(&q, &mut out).unwrap();
+        for (qi, m) in q.iter().zip(&out) {
+            assert_eq!(*m, kernel(*qi), "q = {qi:?}");
+        }
+    }
+
+    fn soa_equals_kernel(batch: SoaFn, kernel: Kernel, unit: bool) {
+        let q = quats(2, unit);
+        let (w, x, y, z) = (q.map(|c| c[0]), q.map(|c| c[1]), q.map(|c| c[2]), q.map(|c| c[3]));
+        let mut buf = [[f64::NAN; N]; 9];
+        batch(QuatSoa { w: &w, x: &x, y: &y, z: &z }, mat_soa(&mut buf)).unwrap();
+        for (e, qi) in q.iter().enumerate() {
+            let m = kernel(*qi);
+            for k in 0..9 {
+                assert_eq!(buf[k][e].to_bits(), m[k / 3][k % 3].to_bits(), "q = {qi:?}, entry {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn aos_equals_per_element_kernel() {
+        aos_equals_kernel(rotation_unit_aos, kernels::rotation_unit, true);
+        aos_equals_kernel(rotation_normalised_aos, kernels::rotation_normalised, false);
+        aos_equals_kernel(rotation_homogeneous_aos, kernels::rotation_homogeneous, false);
+    }
+
+    #[test]
+    fn aos_xyzw_equals_per_element_kernel() {
+        let q = quats(3, true);
+        let xyzw = q.map(|[w, x, y, z]| [x, y, z, w]);
+        let mut out = [[[f64::NAN; 3]; 3]; N];
+        rotation_unit_aos_xyzw(&xyzw, &mut out).unwrap();
+        for (qi, m) in q.iter().zip(&out) {
+            assert_eq!(*m, kernels::rotation_unit(*qi));
+        }
+    }
+
+    #[test]
+    fn soa_equals_per_element_kernel() {
+        soa_equals_kernel(rotation_unit_soa, kernels::rotation_unit, true);
+        soa_equals_kernel(rotation_normalised_soa, kernels::rotation_normalised, false);
+        soa_equals_kernel(rotation_homogeneous_soa, kernels::rotation_homogeneous, false);
+    }
+
+    #[test]
+    fn empty_batches_are_fine() {
+        let mut out: [[[f64; 3]; 3]; 0] = [];
+        assert_eq!(rotation_unit_aos(&[], &mut out), Ok(()));
+        let mut buf = [[0.0f64; 0]; 9];
+        let [m0, m1, m2, m3, m4, m5, m6, m7, m8] = &mut buf;
+        let out = MatSoa { m: [m0, m1, m2, m3, m4, m5, m6, m7, m8] };
+        assert_eq!(rotation_unit_soa(QuatSoa { w: &[], x: &[], y: &[], z: &[] }, out), Ok(()));
+    }
+
+    #[test]
+    fn aos_length_mismatch_is_an_error_and_writes_nothing() {
+        let q = quats(4, true);
+        for f in
+            [rotation_unit_aos, rotation_unit_aos_xyzw, rotation_normalised_aos, rotation_homogeneous_aos]
+                as [AosFn; 4]
+        {
+            for len in [0, N - 1, N + 1] {
+                let mut out = [[[7.0f64; 3]; 3]; N + 1];
+                assert_eq!(f(&q, &mut out[..len]), Err(LengthMismatch { expected: N, found: len }));
+                assert!(out.iter().flatten().flatten().all(|&v| v == 7.0));
+            }
+        }
+    }
+
+    #[test]
+    fn soa_length_mismatch_is_an_error_and_writes_nothing() {
+        let q = quats(5, true);
+        let (w, x, y, z) = (q.map(|c| c[0]), q.map(|c| c[1]), q.map(|c| c[2]), q.map(|c| c[3]));
+        for f in [rotation_unit_soa, rotation_normalised_soa, rotation_homogeneous_soa] as [SoaFn; 3] {
+            // A short input component, each one in turn.
+            for c in 0..4 {
+                let mut ins = [&w[..], &x[..], &y[..], &z[..]];
+                ins[c] = &ins[c][..N - 2];
+                let mut buf = [[7.0f64; N]; 9];
+                let r = f(QuatSoa { w: ins[0], x: ins[1], y: ins[2], z: ins[3] }, mat_soa(&mut buf));
+                let expected = if c == 0 {
+                    LengthMismatch { expected: N - 2, found: N }
+                } else {
+                    LengthMismatch { expected: N, found: N - 2 }
+                };
+                assert_eq!(r, Err(expected));
+                assert!(buf.iter().flatten().all(|&v| v == 7.0));
+            }
+            // A short or empty output entry, each one in turn.
+            for k in 0..9 {
+                for len in [0, N - 1] {
+                    let mut buf = [[7.0f64; N]; 9];
+                    let [m0, m1, m2, m3, m4, m5, m6, m7, m8] = &mut buf;
+                    let mut m: [&mut [f64]; 9] = [m0, m1, m2, m3, m4, m5, m6, m7, m8];
+                    let short = core::mem::take(&mut m[k]);
+                    m[k] = &mut short[..len];
+                    let r = f(QuatSoa { w: &w, x: &x, y: &y, z: &z }, MatSoa { m });
+                    assert_eq!(r, Err(LengthMismatch { expected: N, found: len }));
+                    assert!(buf.iter().flatten().all(|&v| v == 7.0));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn length_mismatch_displays_both_lengths() {
+        use core::fmt::Write;
+        struct Buf([u8; 96], usize);
+        impl Write for Buf {
+            fn write_str(&mut self, s: &str) -> fmt::Result {
+                let end = self.1 + s.len();
+                self.0.get_mut(self.1..end).ok_or(fmt::Error)?.copy_from_slice(s.as_bytes());
+                self.1 = end;
+                Ok(())
+            }
+        }
+        let mut b = Buf([0; 96], 0);
+        write!(b, "{}", LengthMismatch { expected: 3, found: 2 }).unwrap();
+        assert_eq!(
+            core::str::from_utf8(&b.0[..b.1]).unwrap(),
+            "batch length mismatch: expected 3 elements, found a slice of 2"
+        );
+    }
+}

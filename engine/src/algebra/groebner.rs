@@ -34,7 +34,8 @@ pub struct BudgetExceeded {
     pub steps: u64,
 }
 
-/// Why a reduction stopped early.
+/// Why a reduction stopped early (both are reported as [`BudgetExceeded`]; kept apart so the
+/// reason is explicit where it arises).
 enum Stop {
     Budget,
     Overflow,
@@ -184,12 +185,9 @@ impl GroebnerBasis {
             add_pairs(&lms, &mut queue, &mut pending, t);
         }
 
-        let stop = |s: Stop, meter: &Meter<'_>| match s {
-            Stop::Budget | Stop::Overflow => meter.exceeded(),
-        };
         while let Some((lcm, i, j)) = queue.pop_first() {
             pending.remove(&(i, j));
-            meter.step().map_err(|s| stop(s, &meter))?;
+            meter.step().map_err(|_| meter.exceeded())?;
             let chain = lms.iter().enumerate().any(|(k, lk)| {
                 k != i
                     && k != j
@@ -203,7 +201,7 @@ impl GroebnerBasis {
             let Some(s) = s_poly(&g[i], &g[j], &lcm) else {
                 return Err(meter.exceeded());
             };
-            let r = normal_form(&g, &s, &mut meter, true).map_err(|s| stop(s, &meter))?;
+            let r = normal_form(&g, &s, &mut meter, true).map_err(|_| meter.exceeded())?;
             if r.is_zero() {
                 continue;
             }
@@ -227,10 +225,10 @@ impl GroebnerBasis {
             let others: Vec<Poly> =
                 minimal.iter().enumerate().filter(|&(k, _)| k != i).map(|(_, q)| q.clone()).collect();
             // The leading term is not divisible by any other leading monomial, so it stays.
-            let r = normal_form(&others, p, &mut meter, true).map_err(|s| stop(s, &meter))?;
+            let r = normal_form(&others, p, &mut meter, true).map_err(|_| meter.exceeded())?;
             reduced.push(r.monic());
         }
-        reduced.sort_by(|a, b| lm(b).cmp(&lm(a)));
+        reduced.sort_by_key(|p| std::cmp::Reverse(lm(p)));
         Ok(GroebnerBasis { polys: reduced })
     }
 
@@ -363,7 +361,7 @@ mod tests {
         assert_eq!(empty.reduce(&p), p);
         assert!(!empty.contains(&p));
         assert!(empty.contains(&Poly::zero()));
-        assert!(!basis(&[x.clone()]).is_trivial());
+        assert!(!basis(std::slice::from_ref(&x)).is_trivial());
     }
 
     #[test]

@@ -194,6 +194,7 @@ impl Poly {
     }
 
     /// Number of terms.
+    #[allow(clippy::len_without_is_empty)] // the empty polynomial is `is_zero`
     pub fn len(&self) -> usize {
         self.terms.len()
     }
@@ -327,7 +328,7 @@ impl Poly {
         }
         let width = |p: &Poly| p.terms.iter().map(|(m, _)| m.exps().len()).max();
         let packable = width(self).max(width(other)).unwrap_or(0) <= 16
-            && self.total_degree() + other.total_degree() <= 255;
+            && self.total_degree().saturating_add(other.total_degree()) <= 255;
         let p = if packable { self.mul_packed(other) } else { self.mul_generic(other) };
         debug_assert!(p.is_canonical());
         p
@@ -646,12 +647,6 @@ impl Neg for &Poly {
     }
 }
 
-/// Builds the exponent vector of a packed key for tests of the packing itself.
-#[cfg(test)]
-fn packed_roundtrip(m: &Monomial) -> Monomial {
-    unpack(pack(m))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -771,7 +766,7 @@ mod tests {
         for e in
             [&[][..], &[1], &[0, 0, 3], &[255], &[1; 16], &[0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 9]]
         {
-            assert_eq!(packed_roundtrip(&mono(e)), mono(e));
+            assert_eq!(unpack(pack(&mono(e))), mono(e));
         }
     }
 
@@ -873,7 +868,8 @@ mod tests {
         ]);
         let plain = |v: Var| format!("q{}", v.0);
         let latex = |v: Var| format!("q_{}", v.0);
-        let cases: &[(&Poly, PolyStyle, &dyn Fn(Var) -> String, &str)] = &[
+        type Name<'a> = &'a dyn Fn(Var) -> String;
+        let cases: &[(&Poly, PolyStyle, Name, &str)] = &[
             (&p, PolyStyle::Ascii, &plain, "q0^2 + 2*q1*q2 - 1/2*q3 - 1"),
             (&p, PolyStyle::Unicode, &plain, "q0² + 2 q1 q2 − (1/2) q3 − 1"),
             (&p, PolyStyle::Latex, &latex, "q_0^{2} + 2 q_1 q_2 - \\frac{1}{2} q_3 - 1"),

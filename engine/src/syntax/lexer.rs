@@ -353,42 +353,23 @@ impl<'a> Lexer<'a> {
                 continue;
             }
             self.pos += c.len_utf8();
-            let kind = match c {
-                '+' => Tok::Plus,
-                '-' | '−' => Tok::Minus,
-                '*' => Tok::Star,
-                '∘' => Tok::Compose,
-                '•' | '·' | '⋅' | '.' => Tok::DotOp,
-                '×' => Tok::CrossOp,
-                '/' => Tok::Slash,
-                '^' => Tok::Caret,
-                '=' => Tok::Eq,
-                ',' => Tok::Comma,
-                ';' => Tok::Semi,
-                '|' => Tok::Bar,
-                '(' => Tok::Open(Bracket::Paren),
-                ')' => Tok::Close(Bracket::Paren),
-                '[' => Tok::Open(Bracket::Square),
-                ']' => Tok::Close(Bracket::Square),
-                '<' => Tok::Open(Bracket::Angle),
-                '>' => Tok::Close(Bracket::Angle),
-                '⟨' => Tok::Open(Bracket::Math),
-                '⟩' => Tok::Close(Bracket::Math),
-                'ᵀ' => Tok::Transpose,
-                '\u{305}' | '\u{304}' => Tok::Overline,
-                _ => {
-                    let span = Span::new(start, self.pos);
-                    let mut d = Diagnostic::error("syntax", span, unexpected_char_message(c))
-                        .with_label("not part of the language");
-                    if is_prime(c) {
-                        d = d.with_note("a prime must directly follow a name, as in `x'`");
-                    } else if c == '_' {
-                        d = d.with_note("`_` may only join letters (`x_y`) or start a subscript (`x_0`)");
-                    }
-                    Tok::Error(Box::new(d))
-                }
-            };
-            self.push(kind, start);
+            if let Some(kind) = single_char(c) {
+                self.push(kind, start);
+                continue;
+            }
+            // One error for a run of stray characters, not one per character.
+            while let Some(d) = self.peek().filter(|&d| is_stray(d)) {
+                self.pos += d.len_utf8();
+            }
+            let span = Span::new(start, self.pos);
+            let mut d = Diagnostic::error("syntax", span, unexpected_message(&self.src[span.range()]))
+                .with_label("not part of the language");
+            if is_prime(c) {
+                d = d.with_note("a prime must directly follow a name, as in `x'`");
+            } else if c == '_' {
+                d = d.with_note("`_` may only join letters (`x_y`) or start a subscript (`x_0`)");
+            }
+            self.error(start, d);
         }
     }
 
@@ -615,6 +596,47 @@ impl<'a> Lexer<'a> {
     }
 }
 
+/// The tokens that are one character.
+fn single_char(c: char) -> Option<Tok> {
+    Some(match c {
+        '+' => Tok::Plus,
+        '-' | '−' => Tok::Minus,
+        '*' => Tok::Star,
+        '∘' => Tok::Compose,
+        '•' | '·' | '⋅' | '.' => Tok::DotOp,
+        '×' => Tok::CrossOp,
+        '/' => Tok::Slash,
+        '^' => Tok::Caret,
+        '=' => Tok::Eq,
+        ',' => Tok::Comma,
+        ';' => Tok::Semi,
+        '|' => Tok::Bar,
+        '(' => Tok::Open(Bracket::Paren),
+        ')' => Tok::Close(Bracket::Paren),
+        '[' => Tok::Open(Bracket::Square),
+        ']' => Tok::Close(Bracket::Square),
+        '<' => Tok::Open(Bracket::Angle),
+        '>' => Tok::Close(Bracket::Angle),
+        '⟨' => Tok::Open(Bracket::Math),
+        '⟩' => Tok::Close(Bracket::Math),
+        'ᵀ' => Tok::Transpose,
+        '\u{305}' | '\u{304}' => Tok::Overline,
+        _ => return None,
+    })
+}
+
+/// A character that cannot begin any token.
+fn is_stray(c: char) -> bool {
+    !(c.is_whitespace()
+        || c == '#'
+        || c == '"'
+        || c == '⁻'
+        || c.is_ascii_digit()
+        || is_letter(c)
+        || superscript_digit(c).is_some()
+        || single_char(c).is_some())
+}
+
 pub(crate) fn exponent_too_large(span: Span) -> Diagnostic {
     limit_diag(
         "max_exponent",
@@ -623,13 +645,28 @@ pub(crate) fn exponent_too_large(span: Span) -> Diagnostic {
     )
 }
 
-fn unexpected_char_message(c: char) -> String {
-    if c.is_ascii_graphic() {
-        format!("unexpected character `{c}`")
-    } else if c.is_control() {
-        format!("unexpected character U+{:04X}", c as u32)
-    } else {
-        format!("unexpected character `{c}` (U+{:04X})", c as u32)
+fn unexpected_message(text: &str) -> String {
+    let show = |c: char| {
+        if c.is_ascii_graphic() {
+            format!("`{c}`")
+        } else if c.is_control() {
+            format!("U+{:04X}", c as u32)
+        } else {
+            format!("`{c}` (U+{:04X})", c as u32)
+        }
+    };
+    let mut chars = text.chars();
+    match (chars.next(), chars.next()) {
+        (Some(c), None) => format!("unexpected character {}", show(c)),
+        _ => {
+            let shown: String = text
+                .chars()
+                .take(20)
+                .map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() })
+                .collect();
+            let more = if text.chars().count() > 20 { "…" } else { "" };
+            format!("unexpected characters `{shown}{more}`")
+        }
     }
 }
 
@@ -722,6 +759,12 @@ mod tests {
     fn errors_are_tokens() {
         match &kinds("a @ b")[1] {
             Tok::Error(d) => assert_eq!(d.message, "unexpected character `@`"),
+            t => panic!("{t:?}"),
+        }
+        // A run of stray characters is one error.
+        assert_eq!(kinds("a @$' b").len(), 3);
+        match &kinds("@$")[0] {
+            Tok::Error(d) => assert_eq!(d.message, "unexpected characters `@$`"),
             t => panic!("{t:?}"),
         }
     }

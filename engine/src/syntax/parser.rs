@@ -7,7 +7,7 @@
 //! 2. [`balance`](split::balance) matches the brackets of a statement, reporting and repairing
 //!    any that do not match;
 //! 3. recursive descent builds the statement ([`Parser::statement`]) and its expressions
-//!    (`expr.rs`, a precedence ladder).
+//!    (`expr.rs`: operands by recursive descent, binary operators grouped by precedence).
 //!
 //! A statement with any error is reported and left out; the next statement is parsed normally.
 //! The `printed` line of an erratum block is parsed on its own by the same machinery, and what it
@@ -178,7 +178,31 @@ impl<'a> FileParser<'a> {
         }
     }
 
-    /// `printed …` / `reading …` / `erratum "…"` starting at segment `i`.
+    /// The tokens of segment `i` if it is an ordinary statement line starting with `kw`.
+    fn line_starting_with(&self, i: usize, kw: Kw) -> Option<&'a [Token]> {
+        if self.segs.get(i)?.kind != SegKind::Normal {
+            return None;
+        }
+        let toks = self.seg_toks(i);
+        (toks[0].kind == Tok::Kw(kw)).then_some(toks)
+    }
+
+    /// Reports a missing `reading` or `erratum` line of the block at `block`.
+    fn missing_line(&mut self, block: Span, next: usize, after: u32, message: &str, expected: &str) {
+        let at = match self.segs.get(next) {
+            Some(s) => self.toks[s.start].span,
+            None => Span { start: after, end: after },
+        };
+        self.diags.push(
+            syntax(block, message)
+                .with_label("in this erratum block")
+                .with_secondary(at, format!("expected {expected} here"))
+                .with_note(BLOCK_NOTE),
+        );
+    }
+
+    /// `printed …` / `reading …` / `erratum "…"` starting at segment `i`; returns the segment
+    /// after the block. A block with any error is left out, like any other statement.
     fn erratum_block(&mut self, i: usize) -> usize {
         let toks = self.seg_toks(i);
         let (label, rest) = take_label(toks);
@@ -194,118 +218,26 @@ impl<'a> FileParser<'a> {
         let printed_text = raw.trim();
         let printed_span = Span::new(from + lead, from + lead + printed_text.len());
         if printed_text.is_empty() {
-            self.diags.push(
-                syntax(printed_kw, "expected the printed form after `printed`, found end of line")
-                    .with_label("nothing printed"),
-            );
+            let msg = "expected the printed form after `printed`, found end of line";
+            self.diags.push(syntax(printed_kw, msg).with_label("nothing printed"));
         }
         let (printed, printed_diagnostics) = self.parse_printed(printed_span);
         let block_head = block_start.to(printed_span).to(printed_kw);
 
-        // `reading …`
-        let next = i + 1;
-        let reading_toks = match self.segs.get(next) {
-            Some(seg) if seg.kind == SegKind::Normal => {
-                let t = self.seg_toks(next);
-                (t[0].kind == Tok::Kw(Kw::Reading)).then_some(t)
-            }
-            _ => None,
+        let Some(reading_toks) = self.line_starting_with(i + 1, Kw::Reading) else {
+            let msg = "expected a `reading` line after the `printed` line";
+            self.missing_line(block_head, i + 1, block_head.end, msg, "`reading …`");
+            return i + 1;
         };
-        let Some(reading_toks) = reading_toks else {
-            let at = self
-                .segs
-                .get(next)
-                .map_or(Span::new(block_head.end as usize, block_head.end as usize), |s| {
-                    self.toks[s.start].span
-                });
-            self.diags.push(
-                syntax(block_head, "expected a `reading` line after the `printed` line")
-                    .with_label("this erratum block has no `reading`")
-                    .with_secondary(at, "expected `reading …` here")
-                    .with_note(BLOCK_NOTE),
-            );
-            return next;
-        };
-        let body = &reading_toks[1..];
-        let reading_end = reading_toks.last().map_or(0, |t| t.span.end);
-        let reading = if body.is_empty() {
-            self.diags.push(
-                syntax(reading_toks[0].span, "expected a statement after `reading`, found end of line")
-                    .with_label("the corrected statement goes here"),
-            );
-            None
-        } else if let Some(t @ Token { kind: Tok::Kw(Kw::Printed | Kw::Reading | Kw::Erratum), .. }) =
-            body.first()
-        {
-            let found = &self.src[t.span.range()];
-            self.diags.push(
-                syntax(t.span, format!("expected the corrected statement after `reading`, found `{found}`"))
-                    .with_note(BLOCK_NOTE),
-            );
-            self.diags.extend(lex_errors(body));
-            None
-        } else {
-            parse_body(self.src, body, reading_end, self.limits, &mut self.diags).map(|kind| Stmt {
-                label: label.clone(),
-                kind,
-                span: span_of(body).unwrap_or_default(),
-            })
-        };
+        let reading = self.reading(reading_toks, &label);
 
-        // `erratum "reason"`
-        let next = next + 1;
-        let erratum_toks = match self.segs.get(next) {
-            Some(seg) if seg.kind == SegKind::Normal => {
-                let t = self.seg_toks(next);
-                (t[0].kind == Tok::Kw(Kw::Erratum)).then_some(t)
-            }
-            _ => None,
+        let Some(erratum_toks) = self.line_starting_with(i + 2, Kw::Erratum) else {
+            let after = reading_toks.last().map_or(block_head.end, |t| t.span.end);
+            let msg = "expected an `erratum \"…\"` line after the `reading` statement";
+            self.missing_line(block_head, i + 2, after, msg, "`erratum \"…\"`");
+            return i + 2;
         };
-        let Some(erratum_toks) = erratum_toks else {
-            let at = self
-                .segs
-                .get(next)
-                .map_or(Span::new(reading_end as usize, reading_end as usize), |s| self.toks[s.start].span);
-            self.diags.push(
-                syntax(block_head, "expected an `erratum \"…\"` line after the `reading` statement")
-                    .with_label("this erratum block gives no reason")
-                    .with_secondary(at, "expected `erratum \"…\"` here")
-                    .with_note(BLOCK_NOTE),
-            );
-            return next;
-        };
-        let reason = match erratum_toks {
-            [_, Token { kind: Tok::Str(s), span, .. }] => Some((s.clone(), *span)),
-            [kw, rest @ ..] => {
-                let errors: Vec<Diagnostic> = lex_errors(rest).collect();
-                if errors.is_empty() {
-                    let d = match rest {
-                        [] => syntax(kw.span, "expected a string `\"…\"` after `erratum`, found end of line"),
-                        [Token { kind: Tok::Str(_), .. }, extra, ..] => syntax(
-                            extra.span,
-                            format!(
-                                "expected the end of the line after the reason, found `{}`",
-                                &self.src[extra.span.range()]
-                            ),
-                        ),
-                        [t, ..] => syntax(
-                            t.span,
-                            format!(
-                                "expected a string `\"…\"` after `erratum`, found `{}`",
-                                &self.src[t.span.range()]
-                            ),
-                        ),
-                    };
-                    self.diags.push(
-                        d.with_label("the reason is one string, e.g. `erratum \"x₀ is printed for x′₀\"`"),
-                    );
-                } else {
-                    self.diags.extend(errors);
-                }
-                None
-            }
-            [] => None,
-        };
+        let reason = self.reason(erratum_toks);
 
         if let (Some(reading), Some((reason, reason_span)), true) =
             (reading, reason, self.diags.len() == before)
@@ -325,7 +257,57 @@ impl<'a> FileParser<'a> {
                 span: block_start.to(reason_span),
             });
         }
-        next + 1
+        i + 3
+    }
+
+    /// `reading BODY`: an ordinary statement, given the label of its block.
+    fn reading(&mut self, toks: &[Token], label: &Option<Label>) -> Option<Stmt> {
+        let body = &toks[1..];
+        match body.first() {
+            None => {
+                let msg = "expected a statement after `reading`, found end of line";
+                self.diags.push(syntax(toks[0].span, msg).with_label("the corrected statement goes here"));
+                None
+            }
+            Some(t @ Token { kind: Tok::Kw(Kw::Printed | Kw::Reading | Kw::Erratum), .. }) => {
+                let found = &self.src[t.span.range()];
+                let msg = format!("expected the corrected statement after `reading`, found `{found}`");
+                self.diags.push(syntax(t.span, msg).with_note(BLOCK_NOTE));
+                self.diags.extend(lex_errors(body));
+                None
+            }
+            Some(_) => {
+                let end = toks[toks.len() - 1].span.end;
+                let kind = parse_body(self.src, body, end, self.limits, &mut self.diags)?;
+                Some(Stmt { label: label.clone(), kind, span: span_of(body).unwrap_or_default() })
+            }
+        }
+    }
+
+    /// `erratum "reason"`: the reason and the span of its string literal.
+    fn reason(&mut self, toks: &[Token]) -> Option<(String, Span)> {
+        let rest = &toks[1..];
+        if let [Token { kind: Tok::Str(s), span, .. }] = rest {
+            return Some((s.clone(), *span));
+        }
+        let errors: Vec<Diagnostic> = lex_errors(rest).collect();
+        if !errors.is_empty() {
+            self.diags.extend(errors);
+            return None;
+        }
+        let text = |t: &Token| &self.src[t.span.range()];
+        let d = match rest {
+            [] => syntax(toks[0].span, "expected a string `\"…\"` after `erratum`, found end of line"),
+            [Token { kind: Tok::Str(_), .. }, extra, ..] => syntax(
+                extra.span,
+                format!("expected the end of the line after the reason, found `{}`", text(extra)),
+            ),
+            [t, ..] => {
+                syntax(t.span, format!("expected a string `\"…\"` after `erratum`, found `{}`", text(t)))
+            }
+        };
+        self.diags.push(d.with_label("the reason is one string, e.g. `erratum \"x₀ is printed for x′₀\"`"));
+        None
     }
 
     /// Parses the text of a `printed` line (at `span` in the file) as a statement body. Its
