@@ -54,6 +54,8 @@ extern crate std;
 extern crate self as versor;
 
 pub mod batch;
+#[cfg(feature = "cli")]
+pub mod docgen;
 pub mod kernels;
 
 use core::ops::{Add, Div, Mul, Neg, Sub};

@@ -137,6 +137,8 @@ impl Parse for KernelArgs {
 
 /// A generated kernel and what was verified for it.
 pub struct Kernel {
+    /// The function's name.
+    pub name: String,
     /// The complete function item, docs included.
     pub item: TokenStream,
     pub ops: OpCount,
@@ -194,10 +196,12 @@ fn track_file(p: PathBuf) -> TokenStream {
     )
 }
 
+type ReplayCache = HashMap<(String, String, String), Rc<RefCell<Replay>>>;
+
 thread_local! {
     /// Replays by (file name, source, limits): several kernels from one file replay it once per
     /// compilation.
-    static REPLAYS: RefCell<HashMap<(String, String, String), Rc<RefCell<Replay>>>> = RefCell::new(HashMap::new());
+    static REPLAYS: RefCell<ReplayCache> = RefCell::new(HashMap::new());
 }
 
 fn cached_replay(name: &str, source: &str, limits: &Limits) -> Rc<RefCell<Replay>> {
@@ -567,7 +571,7 @@ pub fn generate(
             #body
         }
     };
-    Ok(Kernel { item, ops, form, claim: label, derivation: name, hypotheses })
+    Ok(Kernel { name: sig.ident.to_string(), item, ops, form, claim: label, derivation: name, hypotheses })
 }
 
 /// `lhs = rhs` under the given hypotheses only.

@@ -236,7 +236,7 @@ impl<'a> Lowering<'a> {
                 let (l, r) = (self.expr(lhs), self.expr(rhs));
                 self.binary(*op, *op_span, span, (lhs, l?), (rhs, r?))
             }
-            ExprKind::CrossChain { items, op_spans } => self.chain(items, op_spans, span),
+            ExprKind::CrossChain { items, op_spans } => self.chain(items, op_spans),
             ExprKind::Call { func, args } => self.call(&func.name, func.span, args, span),
             ExprKind::Tuple(items) => self.tuple(items, span),
             ExprKind::VecLit(items) => {
@@ -514,29 +514,22 @@ impl<'a> Lowering<'a> {
     }
 
     /// An unbracketed chain: lowered with the grouping this reading picks.
-    fn chain(&mut self, items: &[Expr], op_spans: &[Span], span: Span) -> L {
+    fn chain(&mut self, items: &[Expr], op_spans: &[Span]) -> L {
         let pick = self.picks.get(self.next_pick).copied().unwrap_or(0);
         self.next_pick += 1;
         let ids: Vec<L> = items.iter().map(|it| self.expr(it)).collect();
         let ids: Vec<Id> = ids.into_iter().collect::<Option<_>>()?;
         let all = groupings(0, items.len());
         let g = &all[pick.min(all.len() - 1)];
-        self.grouped(g, items, &ids, op_spans, span).map(|(id, _)| id)
+        self.grouped(g, items, &ids, op_spans).map(|(id, _)| id)
     }
 
-    fn grouped(
-        &mut self,
-        g: &Grouping,
-        items: &[Expr],
-        ids: &[Id],
-        op_spans: &[Span],
-        span: Span,
-    ) -> Option<(Id, Span)> {
+    fn grouped(&mut self, g: &Grouping, items: &[Expr], ids: &[Id], op_spans: &[Span]) -> Option<(Id, Span)> {
         match g {
             Grouping::Leaf(i) => Some((ids[*i], items[*i].span)),
             Grouping::Pair(a, b) => {
-                let (la, sa) = self.grouped(a, items, ids, op_spans, span)?;
-                let (lb, sb) = self.grouped(b, items, ids, op_spans, span)?;
+                let (la, sa) = self.grouped(a, items, ids, op_spans)?;
+                let (lb, sb) = self.grouped(b, items, ids, op_spans)?;
                 // The × joining the groups sits just before the first operand of the right group.
                 let first_right = leftmost(b);
                 let op_span = op_spans[first_right - 1];

@@ -26,6 +26,8 @@ use crate::value::{Bounds, Shape, Value};
 /// The outcome of replaying one derivation file.
 pub struct Replay {
     pub file_name: String,
+    /// The syntax tree: `file.stmts[i]` is the statement of `items[i]`.
+    pub file: ast::File,
     pub source: String,
     pub items: Vec<Item>,
     /// Every error and warning of the file, in source order (erratum evidence is not here).
@@ -244,7 +246,7 @@ pub fn replay(file_name: &str, source: &str, limits: &Limits) -> Replay {
             )
             .with_note(Limits::how_to_raise("max_file_bytes")),
         );
-        return r.finish(file_name);
+        return r.finish(file_name, ast::File::default());
     }
     let (file, parse_diags) = syntax::parse(source, limits);
     r.diags.extend(parse_diags);
@@ -254,7 +256,7 @@ pub fn replay(file_name: &str, source: &str, limits: &Limits) -> Replay {
         let item = r.statement(stmt);
         r.items.push(item);
     }
-    r.finish(file_name)
+    r.finish(file_name, file)
 }
 
 struct Replayer<'s> {
@@ -274,11 +276,12 @@ struct Def<'f> {
 }
 
 impl<'s> Replayer<'s> {
-    fn finish(mut self, file_name: &str) -> Replay {
+    fn finish(mut self, file_name: &str, file: ast::File) -> Replay {
         self.diags.sort_by_key(|d| (d.span.start, d.span.end));
         self.diags.dedup();
         Replay {
             file_name: file_name.to_string(),
+            file,
             source: self.source.to_string(),
             items: self.items,
             diagnostics: self.diags,

@@ -17,7 +17,7 @@ impl Rng {
         Rng(seed.max(1))
     }
 
-    pub fn next(&mut self) -> u64 {
+    pub fn next_u64(&mut self) -> u64 {
         self.0 ^= self.0 >> 12;
         self.0 ^= self.0 << 25;
         self.0 ^= self.0 >> 27;
@@ -28,7 +28,7 @@ impl Rng {
     pub fn small(&mut self, attempt: usize) -> Rational {
         const INTS: [i64; 7] = [2, -1, 3, 1, -2, 5, -3];
         const FRACS: [(i64, i64); 8] = [(1, 2), (-2, 3), (3, 4), (-1, 3), (5, 2), (-3, 5), (2, 7), (7, 3)];
-        let r = self.next();
+        let r = self.next_u64();
         if attempt < 8 {
             Rational::from_i64(INTS[(r % INTS.len() as u64) as usize])
         } else {
@@ -46,7 +46,7 @@ pub fn find_point(
     attempts: usize,
     accept: &mut dyn FnMut(&[Rational]) -> bool,
 ) -> Option<Vec<Rational>> {
-    let mut rng = Rng::new(0x5EED_0F_A38);
+    let mut rng = Rng::new(0x0005_EED0_FA38);
     for attempt in 0..attempts {
         if let Some(point) = try_point(generators, nvars, attempt, &mut rng) {
             if generators.iter().all(|g| g.eval(&point).is_zero()) && accept(&point) {
@@ -167,7 +167,7 @@ fn sphere(h: &Poly, vars: &[Var], attempt: usize, rng: &mut Rng) -> Option<Vec<R
     let mut u: Vec<Rational> = t.iter().map(|x| (x + x).checked_div(&denom)).collect::<Option<_>>()?;
     u.push((&s - &Rational::one()).checked_div(&denom)?);
     // Rotate which variable takes the (s − 1)/(1 + s) role, so no coordinate is privileged.
-    u.rotate_right((rng.next() % n as u64) as usize);
+    u.rotate_right((rng.next_u64() % n as u64) as usize);
     Some(u.iter().zip(&scales).map(|(x, k)| x * k).collect())
 }
 

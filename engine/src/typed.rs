@@ -136,8 +136,8 @@ impl Program {
             needed[i] = true;
             for_each_child(&self.nodes[i].op, |c| stack.push(c));
         }
-        for i in 0..needed.len() {
-            if needed[i] {
+        for (i, &need) in needed.iter().enumerate() {
+            if need {
                 let result = self.eval_node(i, bounds);
                 self.memo[i] = Some(result);
             }

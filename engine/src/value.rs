@@ -22,6 +22,7 @@ pub enum Shape {
 
 impl Shape {
     /// Number of polynomial entries.
+    #[allow(clippy::len_without_is_empty)] // a shape always has entries
     pub fn len(self) -> usize {
         match self {
             Shape::Scalar => 1,

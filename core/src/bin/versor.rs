@@ -50,10 +50,23 @@ enum Command {
         #[arg(long, default_value = "pub fn rotation(q: [f64; 4]) -> [[f64; 3]; 3];")]
         signature: String,
     },
+    /// Render a derivation as Markdown with math: every equation, its verdict, the errata.
+    ///
+    /// Without FILE: `docs/derivation.md` for the embedded annex, with the generated kernels.
+    Doc {
+        file: Option<PathBuf>,
+        /// Write to this file instead of standard output.
+        #[arg(long, short)]
+        output: Option<PathBuf>,
+        /// Labels whose expanded polynomial entries are shown, e.g. `--expand A.5,A.6`.
+        #[arg(long, value_delimiter = ',')]
+        expand: Vec<String>,
+        #[arg(long = "limit", value_name = "NAME=N")]
+        limits: Vec<String>,
+    },
 }
 
-/// The source of the versor crate's kernels: `versor emit` expands the very items the macro does.
-const KERNELS_RS: &str = include_str!("../kernels.rs");
+use versor::docgen::KERNELS_RS;
 
 #[derive(Clone, Copy, ValueEnum)]
 enum Format {
@@ -134,6 +147,22 @@ fn run(command: Command) -> Result<ExitCode, String> {
                 }
             }
             Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+        }
+        Command::Doc { file, output, expand, limits } => {
+            let limits = parse_limits(&limits)?;
+            let text = match &file {
+                None => versor::docgen::annex_document(),
+                Some(path) => {
+                    let source = versor_engine::read_source(path, &limits)?;
+                    versor::docgen::document(&path.display().to_string(), &source, &limits, expand)
+                }
+            };
+            match output {
+                Some(out) => std::fs::write(&out, text)
+                    .map_err(|e| format!("cannot write `{}`: {e}", out.display()))?,
+                None => print!("{text}"),
+            }
+            Ok(ExitCode::SUCCESS)
         }
     }
 }

@@ -97,6 +97,7 @@ pub(crate) fn merge_terms(a: &[Term], b: &[Term], negate_b: bool) -> Vec<Term> {
 fn pack(m: &Monomial) -> u128 {
     let mut bytes = [0u8; 16];
     let exps = m.exps();
+    debug_assert!(exps.len() <= 16 && m.degree() <= 255);
     let n = exps.len().min(16);
     bytes[..n].copy_from_slice(&exps[..n]);
     // Multiplying by 0x0101…01 forms all prefix sums at once; none exceeds 255, so no byte
@@ -349,7 +350,7 @@ impl Poly {
         let mut head: Vec<u128> = ka.iter().map(|k| k + kb[0]).collect();
         let mut col: Vec<u32> = vec![0; ka.len()];
         let mut heap: Vec<u32> = (0..ka.len() as u32).collect();
-        let cap = (a.len() * b.len()).min(1 << 16);
+        let cap = a.len().saturating_mul(b.len()).min(1 << 16);
         let mut keys: Vec<u128> = Vec::with_capacity(cap);
         let mut coeffs: Vec<Rational> = Vec::with_capacity(cap);
         let mut cur_key = head[0];
@@ -389,7 +390,7 @@ impl Poly {
     }
 
     fn mul_generic(&self, other: &Poly) -> Poly {
-        let mut prods: Vec<Term> = Vec::with_capacity(self.len() * other.len());
+        let mut prods: Vec<Term> = Vec::with_capacity(self.len().saturating_mul(other.len()));
         for (ma, ca) in &self.terms {
             for (mb, cb) in &other.terms {
                 prods.push((ma.mul(mb), ca * cb));

@@ -51,10 +51,7 @@ pub fn build(inputs: &[(Var, String)], entries: &[Poly], den: &Poly) -> Result<S
             (q, r, Some(den.clone()))
         }
     };
-    let den_node = match &den {
-        Some(d) => Some(polynomial(&mut slp, d, &index)),
-        None => None,
-    };
+    let den_node = den.as_ref().map(|d| polynomial(&mut slp, d, &index));
 
     // Each output: terms (coefficient, exponents over inputs, power of 1/den).
     type Raw = (Rational, Vec<u8>, u8);

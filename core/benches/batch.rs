@@ -1,0 +1,355 @@
+//! Batch quaternion → rotation-matrix conversion, side by side: versor's AoS and SoA loops,
+//! nalgebra's and glam's conversions in an AoS loop, and three memory baselines that read and
+//! write the same bytes with trivial work (AoS plain stores, SoA plain stores, SoA streaming
+//! stores).
+//!
+//! Groups `f32_1024`, `f32_4M`, `f64_1024`, `f64_4M`: 1,024 elements stay in L1/L2, 4,194,304
+//! elements (208 MiB in f32, 416 MiB in f64 per layout) are far out of the 32 MiB L3. The
+//! throughput is in elements, so criterion prints elements/s; ns/element = time / N.
+//!
+//! Run: `cargo bench -p versor --bench batch`; smoke test: `cargo bench -p versor --bench batch -- --test`.
+
+use std::hint::black_box;
+use std::marker::PhantomData;
+use std::time::Duration;
+
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
+use nalgebra::{Matrix3, Quaternion, RealField, UnitQuaternion};
+use versor::batch::{self, MatSoa, QuatSoa};
+
+// ---------------------------------------------------------------------------------------------
+// Scalars
+
+/// What the benchmark needs of `f32` and `f64`: versor, nalgebra and glam types, and the
+/// streaming-store baseline (which is written with intrinsics per type).
+trait Scalar: versor::Real + RealField + Copy + Default {
+    type GlamQuat: Copy;
+    type GlamMat: Copy + Default;
+    const NAME: &'static str;
+    fn of_f64(v: f64) -> Self;
+    fn glam_quat(xyzw: [Self; 4]) -> Self::GlamQuat;
+    fn glam_mat(q: Self::GlamQuat) -> Self::GlamMat;
+    /// The SoA baseline with non-temporal stores; falls back to plain stores off x86_64.
+    fn stream_soa(q: [&[Self]; 4], out: [&mut [Self]; 9]);
+}
+
+impl Scalar for f32 {
+    type GlamQuat = glam::Quat;
+    type GlamMat = glam::Mat3;
+    const NAME: &'static str = "f32";
+    fn of_f64(v: f64) -> Self {
+        v as f32
+    }
+    fn glam_quat([x, y, z, w]: [f32; 4]) -> glam::Quat {
+        glam::Quat::from_xyzw(x, y, z, w)
+    }
+    #[inline]
+    fn glam_mat(q: glam::Quat) -> glam::Mat3 {
+        glam::Mat3::from_quat(q)
+    }
+    fn stream_soa(q: [&[f32]; 4], out: [&mut [f32]; 9]) {
+        #[cfg(target_arch = "x86_64")]
+        stream_soa_f32(q, out);
+        #[cfg(not(target_arch = "x86_64"))]
+        plain_soa(q, out);
+    }
+}
+
+impl Scalar for f64 {
+    type GlamQuat = glam::DQuat;
+    type GlamMat = glam::DMat3;
+    const NAME: &'static str = "f64";
+    fn of_f64(v: f64) -> Self {
+        v
+    }
+    fn glam_quat([x, y, z, w]: [f64; 4]) -> glam::DQuat {
+        glam::DQuat::from_xyzw(x, y, z, w)
+    }
+    #[inline]
+    fn glam_mat(q: glam::DQuat) -> glam::DMat3 {
+        glam::DMat3::from_quat(q)
+    }
+    fn stream_soa(q: [&[f64]; 4], out: [&mut [f64]; 9]) {
+        #[cfg(target_arch = "x86_64")]
+        stream_soa_f64(q, out);
+        #[cfg(not(target_arch = "x86_64"))]
+        plain_soa(q, out);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 64-byte aligned SoA buffers
+
+/// One cache line.
+#[repr(C, align(64))]
+#[derive(Clone, Copy)]
+struct Aligned([f64; 8]);
+
+/// A zeroed, 64-byte aligned buffer of `len` scalars (`f32` or `f64` only: see `Scalar`).
+struct AlignedBuf<T> {
+    lines: Vec<Aligned>,
+    len: usize,
+    _t: PhantomData<T>,
+}
+
+impl<T: Scalar> AlignedBuf<T> {
+    fn new(len: usize) -> Self {
+        let per_line = 64 / size_of::<T>();
+        Self { lines: vec![Aligned([0.0; 8]); len.div_ceil(per_line)], len, _t: PhantomData }
+    }
+    fn from_fn(len: usize, mut f: impl FnMut(usize) -> T) -> Self {
+        let mut b = Self::new(len);
+        for (i, v) in b.as_mut_slice().iter_mut().enumerate() {
+            *v = f(i);
+        }
+        b
+    }
+    fn as_slice(&self) -> &[T] {
+        // SAFETY: `T` is `f32` or `f64` (the only `Scalar`s): every bit pattern is valid, its
+        // alignment divides 64, and `lines` holds at least `len * size_of::<T>()` bytes.
+        unsafe { std::slice::from_raw_parts(self.lines.as_ptr().cast::<T>(), self.len) }
+    }
+    fn as_mut_slice(&mut self) -> &mut [T] {
+        // SAFETY: as in `as_slice`, and `&mut self` makes the borrow unique.
+        unsafe { std::slice::from_raw_parts_mut(self.lines.as_mut_ptr().cast::<T>(), self.len) }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Data, allocated once per group
+
+/// A deterministic xorshift64* generator.
+struct XorShift(u64);
+
+impl XorShift {
+    /// Uniform in [-1, 1).
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let r = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d);
+        (r >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+/// `n` random unit quaternions, scalar first, normalised in f64.
+fn unit_quats<T: Scalar>(n: usize, seed: u64) -> Vec<[T; 4]> {
+    let mut r = XorShift(seed);
+    (0..n)
+        .map(|_| {
+            loop {
+                let q = [r.next(), r.next(), r.next(), r.next()];
+                let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
+                if norm > 1e-3 {
+                    break q.map(|c| T::of_f64(c / norm));
+                }
+            }
+        })
+        .collect()
+}
+
+struct Data<T: Scalar> {
+    aos_in: Vec<[T; 4]>,
+    aos_out: Vec<[[T; 3]; 3]>,
+    soa_in: [AlignedBuf<T>; 4],
+    soa_out: [AlignedBuf<T>; 9],
+    na_in: Vec<UnitQuaternion<T>>,
+    na_out: Vec<Matrix3<T>>,
+    glam_in: Vec<T::GlamQuat>,
+    glam_out: Vec<T::GlamMat>,
+}
+
+impl<T: Scalar> Data<T> {
+    fn new(n: usize) -> Self {
+        let q = unit_quats::<T>(n, 0x9e37_79b9_7f4a_7c15);
+        Data {
+            soa_in: std::array::from_fn(|c| AlignedBuf::from_fn(n, |i| q[i][c])),
+            soa_out: std::array::from_fn(|_| AlignedBuf::new(n)),
+            na_in: q
+                .iter()
+                .map(|&[w, x, y, z]| UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z)))
+                .collect(),
+            na_out: vec![Matrix3::zeros(); n],
+            glam_in: q.iter().map(|&[w, x, y, z]| T::glam_quat([x, y, z, w])).collect(),
+            glam_out: vec![T::GlamMat::default(); n],
+            aos_out: vec![[[T::default(); 3]; 3]; n],
+            aos_in: q,
+        }
+    }
+    fn soa(&mut self) -> (QuatSoa<'_, T>, MatSoa<'_, T>) {
+        let [w, x, y, z] = self.soa_in.each_ref().map(AlignedBuf::as_slice);
+        (QuatSoa { w, x, y, z }, MatSoa { m: self.soa_out.each_mut().map(AlignedBuf::as_mut_slice) })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Baselines: the same bytes read and written, trivial work (a few adds)
+
+fn plain_aos<T: Scalar>(q: &[[T; 4]], out: &mut [[[T; 3]; 3]]) {
+    for (m, &[w, x, y, z]) in out.iter_mut().zip(q) {
+        *m = [[w, x, y], [z, w + x, x + y], [y + z, z + w, w + y]];
+    }
+}
+
+fn plain_soa<T: Scalar>(q: [&[T]; 4], out: [&mut [T]; 9]) {
+    let n = q[0].len();
+    let (w, x, y, z) = (&q[0][..n], &q[1][..n], &q[2][..n], &q[3][..n]);
+    let [m0, m1, m2, m3, m4, m5, m6, m7, m8] = out;
+    let (m0, m1, m2) = (&mut m0[..n], &mut m1[..n], &mut m2[..n]);
+    let (m3, m4, m5) = (&mut m3[..n], &mut m4[..n], &mut m5[..n]);
+    let (m6, m7, m8) = (&mut m6[..n], &mut m7[..n], &mut m8[..n]);
+    for i in 0..n {
+        let (w, x, y, z) = (w[i], x[i], y[i], z[i]);
+        m0[i] = w;
+        m1[i] = x;
+        m2[i] = y;
+        m3[i] = z;
+        m4[i] = w + x;
+        m5[i] = x + y;
+        m6[i] = y + z;
+        m7[i] = z + w;
+        m8[i] = w + y;
+    }
+}
+
+/// Asserts what the streaming loops rely on: equal lengths, a whole number of vectors, and
+/// 16-byte aligned starts (the `AlignedBuf`s are 64-byte aligned).
+#[cfg(target_arch = "x86_64")]
+fn check_stream<T>(q: &[&[T]; 4], out: &[&mut [T]; 9], lanes: usize) -> usize {
+    let n = q[0].len();
+    assert!(n % lanes == 0);
+    assert!(q.iter().all(|s| s.len() == n && s.as_ptr().addr() % 16 == 0));
+    assert!(out.iter().all(|s| s.len() == n && s.as_ptr().addr() % 16 == 0));
+    n
+}
+
+#[cfg(target_arch = "x86_64")]
+fn stream_soa_f32(q: [&[f32]; 4], out: [&mut [f32]; 9]) {
+    use std::arch::x86_64::{_mm_add_ps, _mm_load_ps, _mm_sfence, _mm_stream_ps};
+    let n = check_stream(&q, &out, 4);
+    let [w, x, y, z] = q.map(<[f32]>::as_ptr);
+    let m = out.map(<[f32]>::as_mut_ptr);
+    for i in (0..n).step_by(4) {
+        // SAFETY: `i + 4 <= n` and every slice has length `n` and a 16-byte aligned start.
+        unsafe {
+            let (w, x, y, z) =
+                (_mm_load_ps(w.add(i)), _mm_load_ps(x.add(i)), _mm_load_ps(y.add(i)), _mm_load_ps(z.add(i)));
+            _mm_stream_ps(m[0].add(i), w);
+            _mm_stream_ps(m[1].add(i), x);
+            _mm_stream_ps(m[2].add(i), y);
+            _mm_stream_ps(m[3].add(i), z);
+            _mm_stream_ps(m[4].add(i), _mm_add_ps(w, x));
+            _mm_stream_ps(m[5].add(i), _mm_add_ps(x, y));
+            _mm_stream_ps(m[6].add(i), _mm_add_ps(y, z));
+            _mm_stream_ps(m[7].add(i), _mm_add_ps(z, w));
+            _mm_stream_ps(m[8].add(i), _mm_add_ps(w, y));
+        }
+    }
+    // SAFETY: `sse` is part of the x86_64 baseline.
+    unsafe { _mm_sfence() };
+}
+
+#[cfg(target_arch = "x86_64")]
+fn stream_soa_f64(q: [&[f64]; 4], out: [&mut [f64]; 9]) {
+    use std::arch::x86_64::{_mm_add_pd, _mm_load_pd, _mm_sfence, _mm_stream_pd};
+    let n = check_stream(&q, &out, 2);
+    let [w, x, y, z] = q.map(<[f64]>::as_ptr);
+    let m = out.map(<[f64]>::as_mut_ptr);
+    for i in (0..n).step_by(2) {
+        // SAFETY: `i + 2 <= n` and every slice has length `n` and a 16-byte aligned start.
+        unsafe {
+            let (w, x, y, z) =
+                (_mm_load_pd(w.add(i)), _mm_load_pd(x.add(i)), _mm_load_pd(y.add(i)), _mm_load_pd(z.add(i)));
+            _mm_stream_pd(m[0].add(i), w);
+            _mm_stream_pd(m[1].add(i), x);
+            _mm_stream_pd(m[2].add(i), y);
+            _mm_stream_pd(m[3].add(i), z);
+            _mm_stream_pd(m[4].add(i), _mm_add_pd(w, x));
+            _mm_stream_pd(m[5].add(i), _mm_add_pd(x, y));
+            _mm_stream_pd(m[6].add(i), _mm_add_pd(y, z));
+            _mm_stream_pd(m[7].add(i), _mm_add_pd(z, w));
+            _mm_stream_pd(m[8].add(i), _mm_add_pd(w, y));
+        }
+    }
+    // SAFETY: `sse` is part of the x86_64 baseline.
+    unsafe { _mm_sfence() };
+}
+
+// ---------------------------------------------------------------------------------------------
+// Groups
+
+type SoaFn<T> = fn(QuatSoa<'_, T>, MatSoa<'_, T>) -> Result<(), batch::LengthMismatch>;
+
+fn group<T: Scalar>(c: &mut Criterion, n: usize, label: &str) {
+    let mut d = Data::<T>::new(n);
+    let mut g: BenchmarkGroup<'_, WallTime> = c.benchmark_group(format!("{}_{label}", T::NAME));
+    g.throughput(Throughput::Elements(n as u64))
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(2));
+    if n > 1 << 20 {
+        // Tens of milliseconds per iteration: the same number of iterations in every sample.
+        g.sampling_mode(SamplingMode::Flat);
+    }
+
+    g.bench_function("versor_unit_aos", |b| {
+        b.iter(|| batch::rotation_unit_aos(black_box(&d.aos_in), black_box(&mut d.aos_out)).unwrap())
+    });
+    let soa: [(&str, SoaFn<T>); 3] = [
+        ("versor_unit_soa", batch::rotation_unit_soa),
+        ("versor_normalised_soa", batch::rotation_normalised_soa),
+        ("versor_homogeneous_soa", batch::rotation_homogeneous_soa),
+    ];
+    for (name, f) in soa {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let (q, out) = d.soa();
+                f(black_box(q), black_box(out)).unwrap()
+            })
+        });
+    }
+    g.bench_function("nalgebra_aos", |b| {
+        b.iter(|| {
+            for (m, q) in black_box(&mut d.na_out).iter_mut().zip(black_box(&d.na_in)) {
+                *m = q.to_rotation_matrix().into_inner();
+            }
+        })
+    });
+    g.bench_function("glam_aos", |b| {
+        b.iter(|| {
+            for (m, &q) in black_box(&mut d.glam_out).iter_mut().zip(black_box(&d.glam_in)) {
+                *m = T::glam_mat(q);
+            }
+        })
+    });
+    g.bench_function("floor_aos_plain", |b| {
+        b.iter(|| plain_aos(black_box(&d.aos_in), black_box(&mut d.aos_out)))
+    });
+    g.bench_function("floor_soa_plain", |b| {
+        b.iter(|| {
+            let (q, out) = d.soa();
+            plain_soa(black_box([q.w, q.x, q.y, q.z]), black_box(out.m))
+        })
+    });
+    g.bench_function("floor_soa_stream", |b| {
+        b.iter(|| {
+            let (q, out) = d.soa();
+            T::stream_soa(black_box([q.w, q.x, q.y, q.z]), black_box(out.m))
+        })
+    });
+    g.finish();
+}
+
+const IN_CACHE: usize = 1 << 10;
+const OUT_OF_CACHE: usize = 1 << 22;
+
+fn benches(c: &mut Criterion) {
+    group::<f32>(c, IN_CACHE, "1024");
+    group::<f32>(c, OUT_OF_CACHE, "4M");
+    group::<f64>(c, IN_CACHE, "1024");
+    group::<f64>(c, OUT_OF_CACHE, "4M");
+}
+
+criterion_group!(batch_benches, benches);
+criterion_main!(batch_benches);
