@@ -80,16 +80,23 @@ pub struct Checker {
     bases: HashMap<u64, Result<Rc<GroebnerBasis>, BudgetExceeded>>,
     max_steps: u64,
     max_subset_search: usize,
+    max_hypotheses: usize,
     nvars: usize,
 }
 
 impl Checker {
     pub fn new(max_groebner_steps: u64, nvars: usize) -> Checker {
+        Checker::with_limits(max_groebner_steps, usize::MAX, nvars)
+    }
+
+    /// A checker that refuses to reason under more than `max_hypotheses` hypotheses at once.
+    pub fn with_limits(max_groebner_steps: u64, max_hypotheses: usize, nvars: usize) -> Checker {
         Checker {
             hypotheses: Vec::new(),
             bases: HashMap::new(),
             max_steps: max_groebner_steps,
             max_subset_search: 10,
+            max_hypotheses,
             nvars,
         }
     }
@@ -159,6 +166,14 @@ impl Checker {
     pub fn check(&mut self, lhs: &Value, rhs: &Value, residuals: &[Poly]) -> Verdict {
         if residuals.iter().all(Poly::is_zero) {
             return Verdict::Holds;
+        }
+        if self.hypotheses.len() > self.max_hypotheses {
+            return Verdict::Undecided(format!(
+                "{} hypotheses are in force, more than the limit `max_hypotheses` = {}; {}",
+                self.hypotheses.len(),
+                self.max_hypotheses,
+                crate::limits::Limits::how_to_raise("max_hypotheses")
+            ));
         }
         let all = self.all_mask();
         let budget_msg = |e: BudgetExceeded| {

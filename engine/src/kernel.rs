@@ -152,7 +152,19 @@ pub struct Kernel {
 /// The macro entry point: errors become `compile_error!` plus a fallback function.
 pub fn expand(args: TokenStream, item: TokenStream) -> TokenStream {
     let base = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from);
-    let sig_fallback = syn::parse2::<syn::ForeignItemFn>(item.clone()).ok();
+    // The fallback repeats the signature, unless the signature itself would be a second error.
+    let sig_fallback = syn::parse2::<syn::ForeignItemFn>(item.clone()).ok().filter(|f| {
+        let names: Vec<String> = f
+            .sig
+            .inputs
+            .iter()
+            .filter_map(|a| match a {
+                syn::FnArg::Typed(p) => Some(p.pat.to_token_stream().to_string()),
+                syn::FnArg::Receiver(_) => None,
+            })
+            .collect();
+        (1..names.len()).all(|i| !names[..i].contains(&names[i]))
+    });
     match generate(args, item, base.as_deref()) {
         Ok(k) => k.item,
         Err(e) => {
@@ -204,6 +216,11 @@ thread_local! {
     static REPLAYS: RefCell<ReplayCache> = RefCell::new(HashMap::new());
 }
 
+/// Forgets the cached replays (benchmarks measure the cold path with it).
+pub fn clear_replay_cache() {
+    REPLAYS.with(|c| c.borrow_mut().clear());
+}
+
 fn cached_replay(name: &str, source: &str, limits: &Limits) -> Rc<RefCell<Replay>> {
     let key = (name.to_string(), source.to_string(), format!("{limits:?}"));
     REPLAYS.with(|c| {
@@ -229,9 +246,9 @@ pub fn generate(
 ) -> Result<Kernel, KernelError> {
     let args: KernelArgs = syn::parse2(args)?;
     let func: syn::ForeignItemFn = syn::parse2(item.clone()).map_err(|e| {
-        if syn::parse2::<syn::ItemFn>(item.clone()).is_ok() {
-            syn::Error::new(
-                item.span(),
+        if let Ok(f) = syn::parse2::<syn::ItemFn>(item.clone()) {
+            syn::Error::new_spanned(
+                &f.block,
                 "write only the signature, ending in `;`: the macro generates the body from the derivation",
             )
         } else {
@@ -285,13 +302,25 @@ pub fn generate(
     };
     let err_at =
         |span: Span, msg: String| KernelError { error: syn::Error::new(span, msg), track: track.clone() };
+    // On stable Rust a span cannot be joined: `new_spanned` marks the first to the last token.
+    let err_on = |tokens: &dyn ToTokens, msg: String| KernelError {
+        error: syn::Error::new_spanned(tokens.to_token_stream(), msg),
+        track: track.clone(),
+    };
     let derivation_span = args.derivation.as_ref().map_or(claim_lit.span(), |d| d.span());
 
     let shared = cached_replay(&name, &source, &limits);
     let mut r = shared.borrow_mut();
     let errors: Vec<_> = r.diagnostics.iter().filter(|d| d.is_error()).cloned().collect();
     if !errors.is_empty() {
-        let rendered = crate::diag::render(&r.file_name, &r.source, &errors);
+        const SHOWN: usize = 5;
+        let mut rendered = crate::diag::render(&r.file_name, &r.source, &errors[..errors.len().min(SHOWN)]);
+        if errors.len() > SHOWN {
+            rendered.push_str(&format!(
+                "… and {} more (`versor verify` on the file shows them all)\n",
+                errors.len() - SHOWN
+            ));
+        }
         return Err(err_at(
             derivation_span,
             format!(
@@ -366,7 +395,7 @@ pub fn generate(
     let mut element: Option<syn::Type> = None;
     for arg in &sig.inputs {
         let syn::FnArg::Typed(pt) = arg else {
-            return Err(err_at(arg.span(), "a kernel is a free function: no `self`".to_string()));
+            return Err(err_on(arg, "a kernel is a free function: no `self`".to_string()));
         };
         let syn::Pat::Ident(pi) = &*pt.pat else {
             return Err(err_at(
@@ -375,8 +404,8 @@ pub fn generate(
             ));
         };
         let (n, elem) = array_of(&pt.ty).ok_or_else(|| {
-            err_at(
-                pt.ty.span(),
+            err_on(
+                &pt.ty,
                 "parameter types are `[T; 4]` (a quaternion), `[T; 3]` (a vector) or `T` (a scalar)"
                     .to_string(),
             )
@@ -384,14 +413,23 @@ pub fn generate(
         match &element {
             None => element = Some(elem.clone()),
             Some(e) if e.to_token_stream().to_string() != elem.to_token_stream().to_string() => {
-                return Err(err_at(
-                    pt.ty.span(),
+                return Err(err_on(
+                    &pt.ty,
                     "all parameters and the result must have one element type".to_string(),
                 ));
             }
             _ => {}
         }
-        let pname = pi.ident.to_string();
+        if inputs.iter().any(|i| i.ident == pi.ident) {
+            return Err(err_on(&pi.ident, format!("`{}` is a parameter twice", pi.ident)));
+        }
+        // A derivation name that is not a Rust identifier (`x'`) is written as `emit` spells it (`xp`).
+        let mut pname = pi.ident.to_string();
+        if r.symbols_of(&pname).is_none() {
+            if let Some(n) = r.names().into_iter().find(|n| emit::input_ident(n) == pi.ident) {
+                pname = n;
+            }
+        }
         let vars = r.symbols_of(&pname).ok_or_else(|| {
             err_at(
                 pi.ident.span(),
@@ -406,8 +444,8 @@ pub fn generate(
         };
         let expected = shape.len();
         if n.unwrap_or(1) != expected {
-            return Err(err_at(
-                pt.ty.span(),
+            return Err(err_on(
+                &pt.ty,
                 format!(
                     "`{pname}` is {} of the derivation, so its type is {}",
                     shape.article(),
@@ -420,17 +458,35 @@ pub fn generate(
     let ret = match &sig.output {
         syn::ReturnType::Type(_, t) => (**t).clone(),
         syn::ReturnType::Default => {
-            return Err(err_at(
-                sig.span(),
+            return Err(err_on(
+                sig,
                 "the kernel returns its result: add `-> [[T; 3]; 3]` or the like".to_string(),
             ));
         }
     };
     let element = match element {
         Some(e) => e,
-        None => return Err(err_at(sig.inputs.span(), "a kernel takes at least one parameter".to_string())),
+        None => {
+            return Err(KernelError {
+                error: syn::Error::new(sig.paren_token.span.join(), "a kernel takes at least one parameter"),
+                track: track.clone(),
+            });
+        }
     };
-    let scalar = scalar_kind(&element, sig, args.real.clone()).map_err(|m| err_at(element.span(), m))?;
+    if let Some((_, elem)) = array_of(&ret) {
+        let inner = array_of(&elem).map_or(elem.clone(), |(_, e)| e);
+        let leaf = array_of(&inner).map_or(inner.clone(), |(_, e)| e);
+        if leaf.to_token_stream().to_string() != element.to_token_stream().to_string() {
+            return Err(err_on(
+                &leaf,
+                format!(
+                    "all parameters and the result must have one element type: the parameters are `{}`",
+                    element.to_token_stream()
+                ),
+            ));
+        }
+    }
+    let scalar = scalar_kind(&element, sig, args.real.clone()).map_err(|m| err_on(&element, m))?;
 
     // The form.
     let bounds = Bounds { max_degree: limits.max_degree.min(255), max_terms: limits.max_terms };
@@ -473,10 +529,11 @@ pub fn generate(
             // The unit form is checked against the verified entries, not taken on trust.
             let verdict = check_pair(&r, &on_inputs, &value, &unit, bounds);
             if !verdict.holds() {
-                return Err(err_at(
-                    form_span,
-                    format!("internal error: the unit form does not verify: {}", verdict_word(&verdict)),
-                ));
+                let why = match &verdict {
+                    Verdict::Undecided(why) => why.clone(),
+                    v => format!("internal error: the unit form does not verify: {}", verdict_word(v)),
+                };
+                return Err(err_at(form_span, format!("form \"unit\" could not be verified: {why}")));
             }
             let mut h = claim_verdict.hypotheses().to_vec();
             for x in verdict.hypotheses() {
@@ -576,7 +633,8 @@ pub fn generate(
 
 /// `lhs = rhs` under the given hypotheses only.
 fn check_pair(r: &Replay, hyps: &[usize], lhs: &Value, rhs: &Value, bounds: Bounds) -> Verdict {
-    let mut checker = Checker::new(r.limits().max_groebner_steps, r.vars.len());
+    let mut checker =
+        Checker::with_limits(r.limits().max_groebner_steps, r.limits().max_hypotheses, r.vars.len());
     for &i in hyps {
         checker.assume(r.hypotheses()[i].clone());
     }
@@ -611,11 +669,33 @@ fn scalar_kind(elem: &syn::Type, sig: &syn::Signature, real: Option<syn::Path>) 
     if id == "f32" || id == "f64" {
         return Ok(Scalar::Float(id.clone()));
     }
-    let is_param = sig.generics.type_params().any(|t| &t.ident == id);
-    if !is_param {
+    let Some(param) = sig.generics.type_params().find(|t| &t.ident == id) else {
         return Err(format!("`{id}` is neither f32, f64 nor a type parameter of the function"));
+    };
+    let real: syn::Path = real.unwrap_or_else(|| syn::parse_quote!(::versor::Real));
+    let wanted = real.segments.last().map(|s| s.ident.to_string()).unwrap_or_default();
+    // The bound may be written in the parameter list or in a where clause.
+    let mut bounds: Vec<&syn::TypeParamBound> = param.bounds.iter().collect();
+    if let Some(w) = &sig.generics.where_clause {
+        for pred in &w.predicates {
+            if let syn::WherePredicate::Type(pt) = pred {
+                if pt.bounded_ty.to_token_stream().to_string() == id.to_string() {
+                    bounds.extend(pt.bounds.iter());
+                }
+            }
+        }
     }
-    Ok(Scalar::Generic { ty: id.clone(), real: real.unwrap_or_else(|| syn::parse_quote!(::versor::Real)) })
+    let bounded = bounds.iter().any(|b| match b {
+        syn::TypeParamBound::Trait(t) => t.path.segments.last().is_some_and(|s| s.ident == wanted),
+        _ => false,
+    });
+    if !bounded {
+        return Err(format!(
+            "generic kernels need the bound `{id}: {}` (it supplies the arithmetic and the constants)",
+            real.to_token_stream().to_string().replace(' ', "")
+        ));
+    }
+    Ok(Scalar::Generic { ty: id.clone(), real })
 }
 
 fn output_kind(

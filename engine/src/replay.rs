@@ -229,7 +229,7 @@ pub fn replay(file_name: &str, source: &str, limits: &Limits) -> Replay {
         limits,
         prog: Program::default(),
         env: Env::default(),
-        checker: Checker::new(limits.max_groebner_steps, 0),
+        checker: Checker::with_limits(limits.max_groebner_steps, limits.max_hypotheses, 0),
         diags: Vec::new(),
         items: Vec::new(),
     };
@@ -249,9 +249,14 @@ pub fn replay(file_name: &str, source: &str, limits: &Limits) -> Replay {
         return r.finish(file_name, ast::File::default());
     }
     let (file, parse_diags) = syntax::parse(source, limits);
+    let broken = broken_definitions(source, &parse_diags);
     r.diags.extend(parse_diags);
     r.declare_symbols(&file);
     r.define(&file);
+    // A definition that did not parse is reported once, not again at every use.
+    for name in broken {
+        r.env.names.entry(name).or_insert(Binding::Poisoned);
+    }
     for stmt in &file.stmts {
         let item = r.statement(stmt);
         r.items.push(item);
@@ -1144,6 +1149,31 @@ fn all_stmts(file: &ast::File) -> impl Iterator<Item = &ast::Stmt> {
         ast::StmtKind::Erratum(e) => &e.reading,
         _ => s,
     })
+}
+
+/// Names of `let NAME = …` / `let NAME such that …` statements on lines with a syntax error: the
+/// parser left those statements out.
+fn broken_definitions(source: &str, diags: &[Diagnostic]) -> Vec<String> {
+    let mut out = Vec::new();
+    for d in diags.iter().filter(|d| d.is_error()) {
+        let start = source[..(d.span.start as usize).min(source.len())].rfind('\n').map_or(0, |i| i + 1);
+        // The statement may have begun a few lines up (an unclosed bracket): look at its lines.
+        for line in source[..start].lines().rev().take(8).chain(source[start..].lines().take(1)) {
+            let rest = line.trim_start();
+            let rest = match rest.strip_prefix('(') {
+                Some(r) => r.split_once(')').map_or(rest, |(_, after)| after.trim_start()),
+                None => rest,
+            };
+            if let Some(after) = rest.strip_prefix("let ") {
+                let name: String =
+                    after.trim_start().chars().take_while(|c| !c.is_whitespace() && *c != '=').collect();
+                if !name.is_empty() && !name.starts_with(['(', '<', '⟨']) {
+                    out.push(name);
+                }
+            }
+        }
+    }
+    out
 }
 
 /// A rational point shown as `q0 = 1/3, q1 = 2/3, …`.

@@ -76,8 +76,7 @@ enum Format {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let command =
-        cli.command.unwrap_or(Command::Verify { file: None, format: Format::Text, limits: Vec::new() });
+    let Some(command) = cli.command else { return main_job() };
     match run(command) {
         Ok(code) => code,
         Err(msg) => {
@@ -85,6 +84,33 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// The main job: replay the embedded annex, print the verdicts and errata, then the kernel the
+/// macro generates from (A.38) and the cost of each form.
+fn main_job() -> ExitCode {
+    let replay =
+        versor_engine::replay(versor_engine::ANNEX_A_NAME, versor_engine::ANNEX_A, &Limits::default());
+    print!("{}", report::text::render(&replay, true));
+    println!();
+    match versor_engine::kernel::kernels_in(KERNELS_RS, None) {
+        Ok(kernels) => {
+            let kernels: Vec<_> = kernels.into_iter().flatten().collect();
+            println!("Kernels generated from (A.38) by #[versor::kernel] (all of them: `versor emit`):");
+            for k in &kernels {
+                println!("  {:<22} {:<12} {}", k.name, k.form.name(), k.ops);
+            }
+            if let Some(k) = kernels.iter().find(|k| k.form == versor_engine::kernel::Form::Unit) {
+                println!();
+                match versor_engine::kernel::pretty(&k.item) {
+                    Ok(code) => print!("{code}"),
+                    Err(e) => eprintln!("versor: {e}"),
+                }
+            }
+        }
+        Err(e) => eprintln!("versor: {e}"),
+    }
+    if replay.verified() { ExitCode::SUCCESS } else { ExitCode::FAILURE }
 }
 
 fn parse_limits(specs: &[String]) -> Result<Limits, String> {

@@ -1,0 +1,15 @@
+//! Times the stages of one replay of Annex A (a profiling aid: `cargo run --release --example replay_loop`).
+fn main() {
+    let n: u32 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(200);
+    let limits = versor_engine::Limits::default();
+    let t = std::time::Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(versor_engine::syntax::parse(versor_engine::ANNEX_A, &limits));
+    }
+    eprintln!("parse: {:?}", t.elapsed() / n);
+    let t = std::time::Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(versor_engine::replay("a", versor_engine::ANNEX_A, &limits));
+    }
+    eprintln!("replay (parse included): {:?}", t.elapsed() / n);
+}

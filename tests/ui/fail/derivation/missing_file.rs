@@ -1,0 +1,6 @@
+#[versor::kernel(claim = "(A.38)", derivation = "does/not/exist.versor")]
+fn rotation(q: [f64; 4]) -> [[f64; 3]; 3];
+
+fn main() {
+    let _ = rotation([0.5; 4]);
+}
