@@ -91,19 +91,23 @@ fn main() -> ExitCode {
 fn main_job() -> ExitCode {
     let replay =
         versor_engine::replay(versor_engine::ANNEX_A_NAME, versor_engine::ANNEX_A, &Limits::default());
-    print!("{}", report::text::render(&replay, true));
-    println!();
+    out(&report::text::render(&replay, true));
+    out("
+");
     match versor_engine::kernel::kernels_in(KERNELS_RS, None) {
         Ok(kernels) => {
             let kernels: Vec<_> = kernels.into_iter().flatten().collect();
-            println!("Kernels generated from (A.38) by #[versor::kernel] (all of them: `versor emit`):");
+            out(&format!(
+                "Kernels generated from (A.38) by #[versor::kernel] (all of them: `versor emit`):\n"
+            ));
             for k in &kernels {
-                println!("  {:<22} {:<12} {}", k.name, k.form.name(), k.ops);
+                out(&format!("  {:<22} {:<12} {}\n", k.name, k.form.name(), k.ops));
             }
             if let Some(k) = kernels.iter().find(|k| k.form == versor_engine::kernel::Form::Unit) {
-                println!();
+                out("
+");
                 match versor_engine::kernel::pretty(&k.item) {
-                    Ok(code) => print!("{code}"),
+                    Ok(code) => out(&code),
                     Err(e) => eprintln!("versor: {e}"),
                 }
             }
@@ -111,6 +115,19 @@ fn main_job() -> ExitCode {
         Err(e) => eprintln!("versor: {e}"),
     }
     if replay.verified() { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+}
+
+/// Writes to standard output; a closed pipe (`versor | head`) ends the program quietly.
+fn out(text: &str) {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    if let Err(e) = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("versor: cannot write the output: {e}");
+        std::process::exit(2);
+    }
 }
 
 fn parse_limits(specs: &[String]) -> Result<Limits, String> {
@@ -139,8 +156,8 @@ fn run(command: Command) -> Result<ExitCode, String> {
             let (name, text) = source(&file, &limits)?;
             let replay = versor_engine::replay(&name, &text, &limits);
             match format {
-                Format::Text => print!("{}", report::text::render(&replay, true)),
-                Format::Json => println!("{}", report::json::render(&replay)),
+                Format::Text => out(&report::text::render(&replay, true)),
+                Format::Json => out(&format!("{}\n", report::json::render(&replay))),
             }
             Ok(if replay.verified() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
         }
@@ -163,8 +180,17 @@ fn run(command: Command) -> Result<ExitCode, String> {
             for k in kernels {
                 match k {
                     Ok(k) => {
-                        println!("// {}: {} form of ({}), {}", k.derivation, k.form.name(), k.claim, k.ops);
-                        println!("{}", versor_engine::kernel::pretty(&k.item).map_err(|e| e.to_string())?);
+                        out(&format!(
+                            "// {}: {} form of ({}), {}\n",
+                            k.derivation,
+                            k.form.name(),
+                            k.claim,
+                            k.ops
+                        ));
+                        out(&format!(
+                            "{}\n",
+                            versor_engine::kernel::pretty(&k.item).map_err(|e| e.to_string())?
+                        ));
                     }
                     Err(e) => {
                         eprintln!("versor: {}", e.error);
@@ -186,7 +212,7 @@ fn run(command: Command) -> Result<ExitCode, String> {
             match output {
                 Some(out) => std::fs::write(&out, text)
                     .map_err(|e| format!("cannot write `{}`: {e}", out.display()))?,
-                None => print!("{text}"),
+                None => out(&text),
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -107,16 +107,17 @@ pub fn render(r: &Replay, diagnostics: bool) -> String {
 /// `42 claims: 27 hold, 15 hold under hypotheses, 0 fail, 0 undecided; 13 errata; 0 errors, 9 warnings`
 pub fn summary_line(r: &Replay) -> String {
     let s = r.summary();
+    let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
     format!(
-        "{} claims: {} hold, {} hold under hypotheses, {} fail, {} undecided; {} errata; {} errors, {} warnings — {}",
-        s.claims,
+        "{}: {} hold, {} hold under hypotheses, {} fail, {} undecided; {}; {}, {} — {}",
+        plural(s.claims, "claim", "claims"),
         s.holds,
         s.holds_under,
         s.fails,
         s.undecided,
-        s.errata,
-        s.errors,
-        s.warnings,
+        plural(s.errata, "erratum", "errata"),
+        plural(s.errors, "error", "errors"),
+        plural(s.warnings, "warning", "warnings"),
         if r.verified() { "verified" } else { "NOT verified" }
     )
 }
