@@ -414,7 +414,10 @@ impl<'s> Replayer<'s> {
                     lower::visit(e, &mut |e| {
                         if let ast::ExprKind::Name(id) = &e.kind {
                             if let Some(&(k, _)) = site.get(&id.name) {
-                                if k != me && !out.contains(&k) {
+                                // `let R such that 𝐱 = R 𝐯` names R on its right; anything else
+                                // that mentions itself is circular.
+                                let such_that = matches!(d.stmt.kind, ast::StmtKind::LetSuchThat { .. });
+                                if (k != me || !such_that) && !out.contains(&k) {
                                     out.push(k);
                                 }
                             }

@@ -1,0 +1,118 @@
+//! The command line: exit codes, the JSON report, reading errors, limits.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("workspace root").to_path_buf()
+}
+
+fn versor(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_versor")).args(args).current_dir(root()).output().expect("runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn exit_status_says_whether_the_file_verifies() {
+    let cases: &[(&[&str], i32)] = &[
+        (&[], 0),
+        (&["verify"], 0),
+        (&["verify", "docs/examples/hypotheses.versor"], 0),
+        (&["verify", "docs/examples/flipped.versor"], 1),
+        (&["verify", "docs/examples/errors.versor"], 1),
+        (&["verify", "docs/examples/does-not-exist.versor"], 2),
+        (&["verify", "docs"], 2),
+        (&["verify", "--limit", "max_terms"], 2),
+        (&["verify", "--limit", "no_such_limit=3"], 2),
+    ];
+    for (args, code) in cases {
+        assert_eq!(versor(args).status.code(), Some(*code), "versor {}", args.join(" "));
+    }
+}
+
+#[test]
+fn the_main_job_shows_verdicts_errata_and_the_kernel() {
+    let out = stdout(&versor(&[]));
+    for needle in ["(A.38)", "Errata (12)", "— verified", "pub fn rotation_unit", "23 operations"] {
+        assert!(out.contains(needle), "missing {needle:?} in\n{out}");
+    }
+}
+
+#[test]
+fn json_report_has_a_stable_schema() {
+    let o = versor(&["verify", "docs/examples/flipped.versor", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    assert_eq!(v["version"], 1);
+    assert_eq!(v["verified"], false);
+    assert_eq!(v["summary"]["fails"], 1);
+    let item = v["items"].as_array().unwrap().iter().find(|i| i["label"] == "F.2").expect("(F.2)");
+    assert_eq!(item["status"], "fails");
+    let verdict = &item["links"][0]["verdict"];
+    assert_eq!(verdict["entry"], "entry (1,2)");
+    assert_eq!(verdict["residual"], "-4*q0*q3");
+    assert_eq!(verdict["counterexample"]["q0"], "1/6");
+    assert_eq!(verdict["hypotheses"][0], "F.1");
+
+    let o = versor(&["verify", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    assert_eq!(v["verified"], true);
+    let a10 = v["items"].as_array().unwrap().iter().find(|i| i["label"] == "A.10").unwrap();
+    assert_eq!(a10["status"], "holds_under");
+    assert_eq!(a10["hypotheses"], serde_json::json!(["A.4", "A.7"]));
+    assert_eq!(a10["erratum"]["confirmed"], true);
+}
+
+#[test]
+fn json_diagnostics_carry_file_line_and_column() {
+    let o = versor(&["verify", "docs/examples/errors.versor", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    let d = &v["diagnostics"][0];
+    assert_eq!(d["file"], "docs/examples/errors.versor");
+    assert_eq!((d["line"].as_u64(), d["column"].as_u64()), (Some(2), Some(9)));
+    assert_eq!(d["code"], "type");
+}
+
+#[test]
+fn reading_errors_are_clear() {
+    let o = versor(&["verify", "docs/examples/does-not-exist.versor"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("cannot read `docs/examples/does-not-exist.versor`"), "{err}");
+
+    let dir = std::env::temp_dir().join(format!("versor-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("latin1.versor");
+    std::fs::write(&bad, b"symbols a\n(X.1) a = a \xe9\n").unwrap();
+    let o = versor(&["verify", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is not UTF-8 text"));
+
+    let big = dir.join("big.versor");
+    std::fs::write(&big, "# padding\n".repeat(100)).unwrap();
+    let o = versor(&["verify", big.to_str().unwrap(), "--limit", "max_file_bytes=100"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("max_file_bytes") && err.contains("--limit"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn emit_prints_what_the_macro_generates_and_fails_on_a_false_claim() {
+    let o = versor(&["emit"]);
+    assert_eq!(o.status.code(), Some(0));
+    let out = stdout(&o);
+    assert_eq!(out.matches("pub fn rotation_").count(), 3, "{out}");
+    let o = versor(&["emit", "--claim", "(F.2)", "--derivation", "docs/examples/flipped.versor"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("(F.2) does not hold"));
+}
+
+#[test]
+fn doc_renders_any_file() {
+    let o = versor(&["doc", "docs/examples/hypotheses.versor"]);
+    assert_eq!(o.status.code(), Some(0));
+    let out = stdout(&o);
+    assert!(out.contains("holds under (H.1)") && out.contains("$$"), "{out}");
+}

@@ -1,0 +1,206 @@
+//! Bad input gets a clear error — position, what was expected — and never a panic, a hang or a
+//! runaway allocation. Every limit has a case that hits it.
+
+use proptest::prelude::*;
+use versor_engine::check::Verdict;
+use versor_engine::{Diagnostic, Limits, replay};
+
+fn diags(source: &str) -> Vec<Diagnostic> {
+    replay("t.versor", source, &Limits::default()).diagnostics
+}
+
+/// `source` has an error with this code whose message contains `needle`, at `line:col`.
+fn check_err(source: &str, code: &str, needle: &str, line_col: (usize, usize)) {
+    let ds = diags(source);
+    let d = ds
+        .iter()
+        .find(|d| d.is_error() && d.code == code && d.message.contains(needle))
+        .unwrap_or_else(|| panic!("no `{code}` error containing {needle:?} for {source:?}; got {ds:#?}"));
+    assert_eq!(d.span.line_col(source), line_col, "{source:?}: {d:?}");
+}
+
+#[test]
+fn malformed_input_is_located_and_explained() {
+    check_err("symbols a\n(X.1) (a + a = a\n", "syntax", "unclosed `(`", (2, 7));
+    check_err("symbols a\n(X.1) a + a) = a\n", "syntax", "unmatched `)`", (2, 12));
+    check_err("symbols a\n(X.1) a + = a\n", "syntax", "expected an expression after `+`", (2, 11));
+    check_err("symbols a\n(X.1) a = b\n", "name", "unknown name `b`", (2, 11));
+    check_err("symbols a\nlet v = <a a>\n", "type", "a vector has 3 components", (2, 9));
+    check_err(
+        "symbols a b c\nlet v = <a b c>\n(X.1) v • a = a\n",
+        "type",
+        "dot product needs two vectors",
+        (3, 9),
+    );
+    check_err("symbols a\n(X.1) a @ a = a\n", "syntax", "unexpected character `@`", (2, 9));
+    check_err("symbols a a\n", "name", "declared twice", (1, 11));
+    check_err("let p = p\n", "name", "depends on itself", (1, 5));
+    check_err("symbols i\n", "name", "quaternion unit", (1, 9));
+    check_err("symbols a\nassume a = 1\n", "syntax", "needs a label", (2, 1));
+    check_err("symbols a\n(H.1) assume a = 1\n(H.2) assume a = 2\n", "hypothesis", "contradict", (3, 1));
+    check_err("symbols a\n(X.1) a\n", "syntax", "needs `=`", (2, 7));
+}
+
+#[test]
+fn all_errors_of_a_file_are_reported_at_once() {
+    let ds = diags("symbols a\n(X.1) a + = a\n(X.2) b = a\n(X.3) <a a> = a\n");
+    let codes: Vec<&str> = ds.iter().filter(|d| d.is_error()).map(|d| d.code).collect();
+    assert_eq!(codes, ["syntax", "name", "type"], "{ds:#?}");
+}
+
+/// An input that hits `limit` gets one error naming it and saying how to raise it.
+fn check_limit(source: &str, limits: &Limits, limit: &str) {
+    let r = replay("t.versor", source, limits);
+    let d = r
+        .diagnostics
+        .iter()
+        .find(|d| d.code == "limit")
+        .unwrap_or_else(|| panic!("no limit error for `{limit}`: {:#?}", r.diagnostics));
+    let text = format!("{} {} {}", d.message, d.label, d.notes.join(" "));
+    assert!(text.contains(limit), "{text}");
+    assert!(text.contains("--limit") || text.contains("raise"), "{text}");
+}
+
+#[test]
+fn every_limit_has_a_clear_error() {
+    let d = Limits::default();
+    check_limit(&format!("symbols a\n(X.1) a = {}\n", "9".repeat(61)), &d, "max_number_digits");
+    check_limit("symbols a\n(X.1) a^65 = a\n", &d, "max_exponent");
+    check_limit(
+        &format!("symbols a\n(X.1) {}a{} = a\n", "(".repeat(200), ")".repeat(200)),
+        &d,
+        "max_nesting",
+    );
+    check_limit("symbols a\n(X.1) a^60 a^60 a^20 = a\n", &d, "max_degree");
+    let mut small = Limits::default();
+    small.max_terms = 1000;
+    check_limit("symbols a b c d e f\n(X.1) (a + b + c + d + e + f)^9 = a\n", &small, "max_terms");
+    small = Limits::default();
+    small.max_file_bytes = 10;
+    check_limit("symbols a b c\n", &small, "max_file_bytes");
+    let chain = (0..8).map(|i| format!("v{i}")).collect::<Vec<_>>().join(" × ");
+    let mut src = String::from("symbols a b c\n");
+    for i in 0..8 {
+        src.push_str(&format!("let v{i} = <a b c>\n"));
+    }
+    src.push_str(&format!("(X.1) {chain} = v0\n"));
+    check_limit(&src, &d, "max_readings");
+}
+
+#[test]
+fn reduction_and_hypothesis_budgets_give_undecided_never_holds() {
+    let mut limits = Limits::default();
+    limits.max_groebner_steps = 1;
+    let src = "symbols x y\n(H.1) assume x² + y² = 1\n(H.2) assume x y = 0\n(X.1) x³ + x y² = x\n";
+    let r = replay("t.versor", src, &limits);
+    let v = &r.item("X.1").unwrap().links[0].verdict;
+    assert!(matches!(v, Verdict::Undecided(why) if why.contains("max_groebner_steps")), "{v:?}");
+
+    limits = Limits::default();
+    limits.max_hypotheses = 1;
+    let r = replay("t.versor", src, &limits);
+    let v = &r.item("X.1").unwrap().links[0].verdict;
+    assert!(matches!(v, Verdict::Undecided(why) if why.contains("max_hypotheses")), "{v:?}");
+    // With the default limits the same claim holds under (H.1).
+    let r = replay("t.versor", src, &Limits::default());
+    assert_eq!(r.item("X.1").unwrap().links[0].verdict, Verdict::HoldsUnder(vec!["H.1".into()]));
+}
+
+#[test]
+fn deep_and_long_inputs_do_not_overflow_the_stack() {
+    for src in [
+        format!("(X.1) {} = 1\n", "(".repeat(100_000)),
+        format!("(X.1) {}1 = 1\n", "-".repeat(100_000)),
+        format!("(X.1) {} = 1\n", "[".repeat(100_000)),
+        format!("symbols a\n(X.1) {} = a\n", vec!["a"; 20_000].join(" + ")),
+        format!("symbols a\n{}", "(X.1) a = a\n".repeat(5_000)),
+    ] {
+        let r = replay("t.versor", &src, &Limits::default());
+        assert!(r.diagnostics.iter().any(|d| d.is_error()) || r.verified(), "{:?}", &src[..40]);
+    }
+}
+
+const PIECES: &[&str] = &[
+    "symbols a b c q0 q1 q2 q3\n",
+    "let q = (q0, <q1 q2 q3>)\n",
+    "(X.1) ",
+    "(A.2) assume ",
+    "let v = ",
+    "a",
+    "b",
+    "q",
+    "vec(q)",
+    "conj(q)",
+    "q̄",
+    "<a b c>",
+    "⟨a, b⟩",
+    "[a b c; a b c; a b c]",
+    "(",
+    ")",
+    "[",
+    "]",
+    "<",
+    ">",
+    "+",
+    "−",
+    "-",
+    "*",
+    "∘",
+    "•",
+    ".",
+    "×",
+    "cross",
+    "/",
+    "^2",
+    "²",
+    "⁻¹",
+    "ᵀ",
+    "=",
+    ",",
+    ";",
+    " ",
+    "\n",
+    "0",
+    "1",
+    "2.5",
+    "|",
+    "printed ",
+    "reading ",
+    "erratum \"x\"\n",
+    "such that ",
+    "i",
+    "**q**",
+    "x'1",
+    "q_0",
+    "#c\n",
+    "> p\n",
+    "@",
+    "\u{304}",
+    "det(",
+    "skew(",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, .. ProptestConfig::default() })]
+
+    /// Any soup of the language's tokens: no panic, every span inside the text.
+    #[test]
+    fn token_soup_never_panics(picks in proptest::collection::vec(0..PIECES.len(), 0..60)) {
+        let src: String = picks.iter().map(|&i| PIECES[i]).collect();
+        let r = replay("soup.versor", &src, &Limits::default());
+        for d in &r.diagnostics {
+            prop_assert!(d.span.end as usize <= src.len());
+            prop_assert!(src.is_char_boundary(d.span.start as usize) && src.is_char_boundary(d.span.end as usize));
+        }
+        // Rendering every report never panics either.
+        let _ = versor_engine::report::text::render(&r, true);
+        let _ = versor_engine::report::json::render(&r);
+    }
+
+    /// Any bytes, as text: no panic.
+    #[test]
+    fn arbitrary_text_never_panics(src in "\\PC{0,200}") {
+        let r = replay("any.versor", &src, &Limits::default());
+        let _ = versor_engine::report::text::render(&r, true);
+    }
+}

@@ -1,0 +1,178 @@
+//! Soundness: single-token mutations of every claim of the shipped derivations are rejected.
+//!
+//! For each labelled statement with claims, the mutation generator flips a sign, swaps a
+//! subscript, drops or doubles a factor 2, exchanges the operands of ∘ or ×, and replays the file.
+//! Each mutant must be *caught* (its claim fails, with a counterexample), *equivalent* (the engine
+//! proves the mutated claim true: listed, and cross-checked numerically), or *unviable* (it no
+//! longer parses or type-checks, which also stops it). An undecided mutant is an escape.
+//!
+//! CI runs a deterministic sample of the mutants of every claim; `VERSOR_ALL_MUTANTS=1` runs all.
+
+use versor_engine::algebra::Rational;
+use versor_engine::check::Verdict;
+use versor_engine::replay::Replay;
+use versor_engine::{ANNEX_A, Limits, replay};
+
+/// Mutants of `text` (one statement), each with a description.
+fn mutants(text: &str) -> Vec<(String, String)> {
+    let chars: Vec<(usize, char)> = text.char_indices().collect();
+    let mut out = Vec::new();
+    let mut push = |desc: String, s: String| {
+        if s != text && !out.iter().any(|(_, t)| *t == s) {
+            out.push((desc, s));
+        }
+    };
+    for (k, &(i, c)) in chars.iter().enumerate() {
+        let prev = if k > 0 { Some(chars[k - 1].1) } else { None };
+        let next = chars.get(k + 1).map(|x| x.1);
+        let at = |repl: &str| format!("{}{}{}", &text[..i], repl, &text[i + c.len_utf8()..]);
+        match c {
+            '+' => push(format!("+→− at {i}"), at("−")),
+            '−' if next == Some(' ') => push(format!("−→+ at {i}"), at("+")),
+            '−' => push(format!("drop unary − at {i}"), at("")),
+            '0'..='3' if matches!(prev, Some('q') | Some('\'') | Some('p')) => {
+                for d in ['0', '1', '2', '3'].into_iter().filter(|&d| d != c) {
+                    push(format!("index {c}→{d} at {i}"), at(&d.to_string()));
+                }
+            }
+            '2' if !prev.is_some_and(|p| p.is_alphanumeric() || p == '^') => {
+                push(format!("drop 2 at {i}"), at("1"));
+                push(format!("2→4 at {i}"), at("4"));
+            }
+            '∘' | '×' => {
+                // Exchange the two operands when both are single names: `a ∘ b` → `b ∘ a`.
+                let before = &text[..i];
+                let after = &text[i + c.len_utf8()..];
+                let l =
+                    before.trim_end().rsplit(|ch: char| ch.is_whitespace() || ch == '(').next().unwrap_or("");
+                let r = after
+                    .trim_start()
+                    .split(|ch: char| ch.is_whitespace() || ch == ')' || ch == ',')
+                    .next()
+                    .unwrap_or("");
+                let simple = |s: &str| {
+                    !s.is_empty() && s.chars().all(|ch| ch.is_alphanumeric() || ch == '\'' || ch == '\u{304}')
+                };
+                if simple(l) && simple(r) && l != r {
+                    let lstart = before.trim_end().len() - l.len();
+                    let rend = i + c.len_utf8() + (after.len() - after.trim_start().len()) + r.len();
+                    let swapped = format!("{}{} {} {}{}", &text[..lstart], r, c, l, &text[rend..]);
+                    push(format!("swap operands of {c} at {i}"), swapped);
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The source span of each labelled statement with claims (the reading, for errata).
+fn claim_statements(r: &Replay) -> Vec<(String, std::ops::Range<usize>)> {
+    r.items
+        .iter()
+        .filter(|i| !i.links.is_empty())
+        .filter_map(|i| {
+            let label = i.label.clone()?;
+            let first = i.links.first()?.lhs_span.start as usize;
+            let last = i.links.last()?.rhs_span.end as usize;
+            Some((label, first..last))
+        })
+        .collect()
+}
+
+#[derive(Default, Debug)]
+struct Tally {
+    total: usize,
+    caught: usize,
+    equivalent: Vec<String>,
+    unviable: usize,
+}
+
+/// The values of both sides at a random point agree (for mutants proved equivalent without
+/// hypotheses): a floating-point cross-check of the exact expansion.
+fn numerically_equal(r: &Replay, label: &str) -> bool {
+    let item = r.item(label).unwrap();
+    let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % 2000) as f64 / 1000.0 - 1.0
+    };
+    let point: Vec<f64> = (0..r.vars.len()).map(|_| next()).collect();
+    item.links.iter().filter(|l| l.verdict == Verdict::Holds).all(|l| {
+        let Some((a, b)) = &l.values else { return true };
+        (0..a.num.len()).all(|k| {
+            let x = a.num[k].eval_f64(&point) / a.den.eval_f64(&point);
+            let y = b.num[k].eval_f64(&point) / b.den.eval_f64(&point);
+            (x - y).abs() <= 1e-9 * (1.0 + x.abs())
+        })
+    })
+}
+
+fn run(name: &str, source: &str, per_claim: usize) -> Tally {
+    let limits = Limits::default();
+    let original = replay(name, source, &limits);
+    assert!(original.verified(), "{name} must verify before it is mutated");
+    let mut t = Tally::default();
+    for (label, span) in claim_statements(&original) {
+        let all = mutants(&source[span.clone()]);
+        // A deterministic spread over the statement rather than its first tokens.
+        let step = (all.len() / per_claim.max(1)).max(1);
+        for (desc, text) in all.iter().step_by(step).take(per_claim) {
+            let mutated = format!("{}{}{}", &source[..span.start], text, &source[span.end..]);
+            let r = replay(name, &mutated, &limits);
+            t.total += 1;
+            let Some(item) = r.item(&label) else {
+                t.unviable += 1;
+                continue;
+            };
+            if item.has_errors || item.links.is_empty() {
+                t.unviable += 1;
+                continue;
+            }
+            let worst = item.links.iter().map(|l| &l.verdict).max_by_key(|v| v.severity()).unwrap();
+            match worst {
+                Verdict::Fails(f) => {
+                    assert_ne!(f.lhs_value, f.rhs_value, "({label}) {desc}: not a counterexample");
+                    let _: &Rational = &f.lhs_value;
+                    t.caught += 1;
+                }
+                v @ (Verdict::Holds | Verdict::HoldsUnder(_)) => {
+                    assert!(numerically_equal(&r, &label), "({label}) {desc}: proved, but numerically false");
+                    t.equivalent
+                        .push(format!("({label}) {desc}: {}", versor_engine::report::verdict_word(v)));
+                }
+                Verdict::Undecided(why) => panic!("({label}) {desc}: escaped as undecided: {why}"),
+            }
+        }
+    }
+    t
+}
+
+#[test]
+fn every_claim_of_the_annex_rejects_its_mutants() {
+    let all = std::env::var_os("VERSOR_ALL_MUTANTS").is_some();
+    let t = run("annex-a.versor", ANNEX_A, if all { usize::MAX } else { 6 });
+    eprintln!(
+        "annex mutants: {} generated, {} caught, {} equivalent, {} unviable",
+        t.total,
+        t.caught,
+        t.equivalent.len(),
+        t.unviable
+    );
+    for e in &t.equivalent {
+        eprintln!("  equivalent: {e}");
+    }
+    assert_eq!(t.caught + t.equivalent.len() + t.unviable, t.total);
+    assert!(t.caught * 2 > t.total, "most mutants must be caught: {t:?}");
+}
+
+#[test]
+fn the_generator_mutates_each_kind_of_token() {
+    let m: Vec<String> = mutants("p ∘ q = 2 q0 + x'1 − a").into_iter().map(|(d, _)| d).collect();
+    for kind in ["swap operands of ∘", "+→−", "−→+", "index 0→1", "index 1→2", "drop 2", "2→4"]
+    {
+        assert!(m.iter().any(|d| d.starts_with(kind)), "no {kind:?} mutant in {m:?}");
+    }
+}
