@@ -679,7 +679,7 @@ fn scalar_kind(elem: &syn::Type, sig: &syn::Signature, real: Option<syn::Path>) 
     if let Some(w) = &sig.generics.where_clause {
         for pred in &w.predicates {
             if let syn::WherePredicate::Type(pt) = pred {
-                if pt.bounded_ty.to_token_stream().to_string() == id.to_string() {
+                if matches!(&pt.bounded_ty, syn::Type::Path(tp) if tp.path.is_ident(id)) {
                     bounds.extend(pt.bounds.iter());
                 }
             }

@@ -72,11 +72,9 @@ fn every_limit_has_a_clear_error() {
         "max_nesting",
     );
     check_limit("symbols a\n(X.1) a^60 a^60 a^20 = a\n", &d, "max_degree");
-    let mut small = Limits::default();
-    small.max_terms = 1000;
+    let mut small = Limits { max_terms: 1000, ..Limits::default() };
     check_limit("symbols a b c d e f\n(X.1) (a + b + c + d + e + f)^9 = a\n", &small, "max_terms");
-    small = Limits::default();
-    small.max_file_bytes = 10;
+    small = Limits { max_file_bytes: 10, ..Limits::default() };
     check_limit("symbols a b c\n", &small, "max_file_bytes");
     let chain = (0..8).map(|i| format!("v{i}")).collect::<Vec<_>>().join(" × ");
     let mut src = String::from("symbols a b c\n");
@@ -89,15 +87,13 @@ fn every_limit_has_a_clear_error() {
 
 #[test]
 fn reduction_and_hypothesis_budgets_give_undecided_never_holds() {
-    let mut limits = Limits::default();
-    limits.max_groebner_steps = 1;
+    let limits = Limits { max_groebner_steps: 1, ..Limits::default() };
     let src = "symbols x y\n(H.1) assume x² + y² = 1\n(H.2) assume x y = 0\n(X.1) x³ + x y² = x\n";
     let r = replay("t.versor", src, &limits);
     let v = &r.item("X.1").unwrap().links[0].verdict;
     assert!(matches!(v, Verdict::Undecided(why) if why.contains("max_groebner_steps")), "{v:?}");
 
-    limits = Limits::default();
-    limits.max_hypotheses = 1;
+    let limits = Limits { max_hypotheses: 1, ..Limits::default() };
     let r = replay("t.versor", src, &limits);
     let v = &r.item("X.1").unwrap().links[0].verdict;
     assert!(matches!(v, Verdict::Undecided(why) if why.contains("max_hypotheses")), "{v:?}");

@@ -97,9 +97,7 @@ fn main_job() -> ExitCode {
     match versor_engine::kernel::kernels_in(KERNELS_RS, None) {
         Ok(kernels) => {
             let kernels: Vec<_> = kernels.into_iter().flatten().collect();
-            out(&format!(
-                "Kernels generated from (A.38) by #[versor::kernel] (all of them: `versor emit`):\n"
-            ));
+            out("Kernels generated from (A.38) by #[versor::kernel] (all of them: `versor emit`):\n");
             for k in &kernels {
                 out(&format!("  {:<22} {:<12} {}\n", k.name, k.form.name(), k.ops));
             }

@@ -4,8 +4,6 @@
 use std::cmp::Ordering;
 use std::fmt;
 
-use smallvec::SmallVec;
-
 /// A variable, as an index into a table the caller owns.
 ///
 /// A smaller index is a larger variable in the monomial order, so callers choose the order by
@@ -13,12 +11,73 @@ use smallvec::SmallVec;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Var(pub u16);
 
+/// Exponent vectors up to this length are stored inline (the whole [`Monomial`] is then 32
+/// bytes and cloning it is a copy).
+pub(crate) const INLINE: usize = 22;
+
+/// The exponent vector of a [`Monomial`], trailing zeros trimmed.
+///
+/// The representation is canonical: a vector of length ≤ [`INLINE`] is always `Inline`, with
+/// zeros past `len`, and only longer ones go to the heap. So the derived `Eq`/`Hash` are
+/// structural, and inline arithmetic can work on the whole buffer without looking at `len`.
+#[derive(Clone, PartialEq, Eq, Hash)]
+enum Exps {
+    Inline { len: u8, buf: [u8; INLINE] },
+    Heap(Box<[u8]>),
+}
+
+impl Exps {
+    #[inline]
+    fn as_slice(&self) -> &[u8] {
+        match self {
+            Exps::Inline { len, buf } => &buf[..usize::from(*len)],
+            Exps::Heap(v) => v,
+        }
+    }
+
+    /// From a vector whose trailing zeros are already trimmed.
+    #[inline]
+    fn from_trimmed(exps: &[u8]) -> Exps {
+        debug_assert!(exps.last() != Some(&0));
+        if exps.len() <= INLINE {
+            let mut buf = [0u8; INLINE];
+            buf[..exps.len()].copy_from_slice(exps);
+            Exps::Inline { len: exps.len() as u8, buf }
+        } else {
+            Exps::Heap(exps.into())
+        }
+    }
+
+    /// From any vector, trimming trailing zeros.
+    #[inline]
+    fn from_untrimmed(exps: &[u8]) -> Exps {
+        Exps::from_trimmed(trim(exps))
+    }
+
+    /// From a full inline buffer, trimming.
+    #[inline]
+    fn from_buf(buf: [u8; INLINE]) -> Exps {
+        let len = buf.iter().rposition(|&e| e != 0).map_or(0, |i| i + 1);
+        Exps::Inline { len: len as u8, buf }
+    }
+}
+
+fn trim(exps: &[u8]) -> &[u8] {
+    let len = exps.iter().rposition(|&e| e != 0).map_or(0, |i| i + 1);
+    &exps[..len]
+}
+
+fn degree_of(exps: &[u8]) -> u32 {
+    exps.iter().fold(0u32, |d, &e| d.saturating_add(u32::from(e)))
+}
+
 /// A power product `x0^e0 · x1^e1 · …` with one byte per exponent.
 ///
 /// Exponents are stored densely because the engine's polynomials have few variables, and inline
-/// up to 16 of them so that monomial arithmetic does not allocate. Trailing zero exponents are
-/// always trimmed, so equal monomials have equal vectors and the derived `Eq`/`Hash` are
-/// structural; the cached total degree is a function of the vector, so it keeps them consistent.
+/// up to 22 of them so that monomial arithmetic does not allocate and cloning is a copy.
+/// Trailing zero exponents are always trimmed, so equal monomials have equal vectors and the
+/// derived `Eq`/`Hash` are structural; the cached total degree is a function of the vector, so
+/// it keeps them consistent.
 ///
 /// The order ([`Ord`]) is graded reverse lexicographic with `Var(0) > Var(1) > …`: the larger
 /// total degree wins; on a tie, the monomial with the *smaller* exponent in the last variable
@@ -30,25 +89,16 @@ pub struct Var(pub u16);
 /// for everyone else.
 #[derive(Clone, PartialEq, Eq, Hash)]
 pub struct Monomial {
-    exps: SmallVec<[u8; 16]>,
+    exps: Exps,
     degree: u32,
 }
 
 impl Monomial {
-    fn from_vec(mut exps: SmallVec<[u8; 16]>) -> Monomial {
-        while exps.last() == Some(&0) {
-            exps.pop();
-        }
-        let degree = exps.iter().fold(0u32, |d, &e| d.saturating_add(u32::from(e)));
-        Monomial { exps, degree }
-    }
-
-    /// Builds from 16 exponents packed little-endian in a `u128` (byte `i` is the exponent of
-    /// `Var(i)`), whose total degree is already known.
+    /// Builds from an exponent vector (trailing zeros allowed) whose total degree is already
+    /// known.
     #[inline]
-    pub(crate) fn from_packed(exps: u128, degree: u32) -> Monomial {
-        let len = 16 - (exps.leading_zeros() / 8) as usize;
-        let m = Monomial { exps: SmallVec::from_buf_and_len(exps.to_le_bytes(), len), degree };
+    pub(crate) fn from_exps_and_degree(exps: &[u8], degree: u32) -> Monomial {
+        let m = Monomial { exps: Exps::from_untrimmed(exps), degree };
         debug_assert!(m.is_canonical());
         m
     }
@@ -56,7 +106,7 @@ impl Monomial {
     /// The empty product, 1.
     #[inline]
     pub fn one() -> Monomial {
-        Monomial { exps: SmallVec::new(), degree: 0 }
+        Monomial { exps: Exps::Inline { len: 0, buf: [0; INLINE] }, degree: 0 }
     }
 
     /// The variable `v` itself.
@@ -70,9 +120,9 @@ impl Monomial {
             return Monomial::one();
         }
         let i = usize::from(v.0);
-        let mut exps: SmallVec<[u8; 16]> = SmallVec::from_elem(0, i + 1);
+        let mut exps = vec![0u8; i + 1];
         exps[i] = e;
-        Monomial { exps, degree: u32::from(e) }
+        Monomial { exps: Exps::from_trimmed(&exps), degree: u32::from(e) }
     }
 
     /// The monomial with exponent `exps[i]` on `Var(i)` (trailing zeros allowed).
@@ -80,19 +130,19 @@ impl Monomial {
     /// Only indices up to 65535 can be named by a [`Var`]; exponents beyond are kept (so the
     /// value is faithful) but [`Monomial::vars`] does not list them.
     pub fn from_exps(exps: &[u8]) -> Monomial {
-        Monomial::from_vec(SmallVec::from_slice(exps))
+        Monomial { exps: Exps::from_untrimmed(exps), degree: degree_of(exps) }
     }
 
     /// The exponent vector, without trailing zeros.
     #[inline]
     pub fn exps(&self) -> &[u8] {
-        &self.exps
+        self.exps.as_slice()
     }
 
     /// The exponent of `v`.
     #[inline]
     pub fn exp(&self, v: Var) -> u8 {
-        self.exps.get(usize::from(v.0)).copied().unwrap_or(0)
+        self.exps().get(usize::from(v.0)).copied().unwrap_or(0)
     }
 
     /// Total degree (the sum of the exponents).
@@ -104,18 +154,34 @@ impl Monomial {
     /// Whether this is 1.
     #[inline]
     pub fn is_one(&self) -> bool {
-        self.exps.is_empty()
+        self.degree == 0 && self.exps().is_empty()
     }
 
     /// The product, or `None` if some exponent would exceed 255.
+    #[inline]
     pub fn checked_mul(&self, other: &Monomial) -> Option<Monomial> {
-        let (long, short) = if self.exps.len() >= other.exps.len() { (self, other) } else { (other, self) };
-        let mut exps = long.exps.clone();
-        for (e, &s) in exps.iter_mut().zip(short.exps.iter()) {
+        let degree = self.degree.saturating_add(other.degree);
+        if let (Exps::Inline { len: la, buf: a }, Exps::Inline { len: lb, buf: b }) =
+            (&self.exps, &other.exps)
+        {
+            // Whole-buffer arithmetic (the padding is zeros), which the compiler vectorises.
+            let mut buf = [0u8; INLINE];
+            let mut overflow = false;
+            for i in 0..INLINE {
+                let (s, o) = a[i].overflowing_add(b[i]);
+                buf[i] = s;
+                overflow |= o;
+            }
+            // No trailing zeros can appear: the longer vector's last entry only grows.
+            return (!overflow).then_some(Monomial { exps: Exps::Inline { len: *la.max(lb), buf }, degree });
+        }
+        let (long, short) =
+            if self.exps().len() >= other.exps().len() { (self, other) } else { (other, self) };
+        let mut exps = long.exps().to_vec();
+        for (e, &s) in exps.iter_mut().zip(short.exps()) {
             *e = e.checked_add(s)?;
         }
-        // No trailing zeros can appear: the longer vector's last entry only grows.
-        Some(Monomial { exps, degree: self.degree.saturating_add(other.degree) })
+        Some(Monomial { exps: Exps::from_trimmed(&exps), degree })
     }
 
     /// The product.
@@ -127,20 +193,24 @@ impl Monomial {
     ///
     /// If an exponent sum exceeds 255, in every build: a wrapped or saturated exponent would be
     /// a silently wrong result. Use [`Monomial::checked_mul`] where the bound is not known.
+    #[inline]
     pub fn mul(&self, other: &Monomial) -> Monomial {
         match self.checked_mul(other) {
             Some(m) => m,
-            None => {
-                panic!("monomial exponent above 255: callers must bound degrees before multiplying")
-            }
+            None => overflow_panic(),
         }
     }
 
     /// Whether `self` divides `other`.
     pub fn divides(&self, other: &Monomial) -> bool {
-        self.degree <= other.degree
-            && self.exps.len() <= other.exps.len()
-            && self.exps.iter().zip(other.exps.iter()).all(|(a, b)| a <= b)
+        if self.degree > other.degree {
+            return false;
+        }
+        if let (Exps::Inline { buf: a, .. }, Exps::Inline { buf: b, .. }) = (&self.exps, &other.exps) {
+            return a.iter().zip(b).fold(true, |ok, (x, y)| ok & (x <= y));
+        }
+        let (a, b) = (self.exps(), other.exps());
+        a.len() <= b.len() && a.iter().zip(b).all(|(x, y)| x <= y)
     }
 
     /// `self / other` when `other` divides `self`.
@@ -148,39 +218,46 @@ impl Monomial {
         if !other.divides(self) {
             return None;
         }
-        let mut exps = self.exps.clone();
-        for (e, &o) in exps.iter_mut().zip(other.exps.iter()) {
+        let degree = self.degree - other.degree;
+        if let (Exps::Inline { buf: a, .. }, Exps::Inline { buf: b, .. }) = (&self.exps, &other.exps) {
+            let mut buf = [0u8; INLINE];
+            for i in 0..INLINE {
+                buf[i] = a[i] - b[i];
+            }
+            return Some(Monomial { exps: Exps::from_buf(buf), degree });
+        }
+        let mut exps = self.exps().to_vec();
+        for (e, &o) in exps.iter_mut().zip(other.exps()) {
             *e -= o;
         }
-        let mut m = Monomial::from_vec(exps);
-        m.degree = self.degree - other.degree;
-        Some(m)
+        Some(Monomial { exps: Exps::from_untrimmed(&exps), degree })
     }
 
     /// Least common multiple (exponent-wise maximum).
     pub fn lcm(&self, other: &Monomial) -> Monomial {
-        let (long, short) = if self.exps.len() >= other.exps.len() { (self, other) } else { (other, self) };
-        let mut exps = long.exps.clone();
-        for (e, &s) in exps.iter_mut().zip(short.exps.iter()) {
+        let (long, short) =
+            if self.exps().len() >= other.exps().len() { (self, other) } else { (other, self) };
+        let mut exps = long.exps().to_vec();
+        for (e, &s) in exps.iter_mut().zip(short.exps()) {
             *e = (*e).max(s);
         }
-        Monomial::from_vec(exps)
+        Monomial::from_exps(&exps)
     }
 
     /// Greatest common divisor (exponent-wise minimum).
     pub fn gcd(&self, other: &Monomial) -> Monomial {
-        let exps = self.exps.iter().zip(other.exps.iter()).map(|(&a, &b)| a.min(b)).collect();
-        Monomial::from_vec(exps)
+        let exps: Vec<u8> = self.exps().iter().zip(other.exps()).map(|(&a, &b)| a.min(b)).collect();
+        Monomial::from_exps(&exps)
     }
 
     /// Whether `self` and `other` share no variable.
     pub fn is_coprime(&self, other: &Monomial) -> bool {
-        self.exps.iter().zip(other.exps.iter()).all(|(&a, &b)| a == 0 || b == 0)
+        self.exps().iter().zip(other.exps()).all(|(&a, &b)| a == 0 || b == 0)
     }
 
     /// The variables with a nonzero exponent, in index order.
     pub fn vars(&self) -> impl Iterator<Item = (Var, u8)> + '_ {
-        self.exps
+        self.exps()
             .iter()
             .enumerate()
             .filter(|&(_, &e)| e > 0)
@@ -190,7 +267,7 @@ impl Monomial {
     /// The same monomial with the exponent of `v` replaced by `e`.
     pub(crate) fn with_exp(&self, v: Var, e: u8) -> Monomial {
         let i = usize::from(v.0);
-        let mut exps = self.exps.clone();
+        let mut exps = self.exps().to_vec();
         if i >= exps.len() {
             if e == 0 {
                 return self.clone();
@@ -198,20 +275,44 @@ impl Monomial {
             exps.resize(i + 1, 0);
         }
         exps[i] = e;
-        Monomial::from_vec(exps)
+        Monomial::from_exps(&exps)
     }
 
-    /// Whether the private invariants hold (trimmed vector, consistent degree cache).
+    /// Whether the private invariants hold (trimmed vector stored inline exactly when it is
+    /// short, zero padding, consistent degree cache).
     pub(crate) fn is_canonical(&self) -> bool {
-        self.exps.last() != Some(&0)
-            && self.degree == self.exps.iter().fold(0u32, |d, &e| d.saturating_add(u32::from(e)))
+        let repr = match &self.exps {
+            Exps::Inline { len, buf } => {
+                usize::from(*len) <= INLINE && buf[usize::from(*len)..].iter().all(|&e| e == 0)
+            }
+            Exps::Heap(v) => v.len() > INLINE,
+        };
+        repr && self.exps().last() != Some(&0) && self.degree == degree_of(self.exps())
     }
 }
 
+#[cold]
+#[inline(never)]
+fn overflow_panic() -> ! {
+    panic!("monomial exponent above 255: callers must bound degrees before multiplying")
+}
+
 impl Ord for Monomial {
+    #[inline]
     fn cmp(&self, other: &Monomial) -> Ordering {
         self.degree.cmp(&other.degree).then_with(|| {
-            let (a, b) = (&self.exps, &other.exps);
+            if let (Exps::Inline { len: la, buf: a }, Exps::Inline { len: lb, buf: b }) =
+                (&self.exps, &other.exps)
+            {
+                // Both are zero-padded, so compare from the longer length down.
+                for i in (0..usize::from(*la.max(lb))).rev() {
+                    if a[i] != b[i] {
+                        return b[i].cmp(&a[i]);
+                    }
+                }
+                return Ordering::Equal;
+            }
+            let (a, b) = (self.exps(), other.exps());
             // Past the shorter vector the shorter one has zeros, which is the smaller exponent.
             let n = a.len().min(b.len());
             match a.len().cmp(&b.len()) {
@@ -249,7 +350,7 @@ impl fmt::Debug for Monomial {
             return f.write_str("1");
         }
         let mut first = true;
-        for (i, &e) in self.exps.iter().enumerate() {
+        for (i, &e) in self.exps().iter().enumerate() {
             if e == 0 {
                 continue;
             }

@@ -6,6 +6,8 @@ use std::cmp::Ordering;
 use std::fmt;
 use std::ops::{Add, Mul, Neg, Sub};
 
+use smallvec::SmallVec;
+
 use super::monomial::{Monomial, Var};
 use super::rational::Rational;
 
@@ -86,35 +88,122 @@ pub(crate) fn merge_terms(a: &[Term], b: &[Term], negate_b: bool) -> Vec<Term> {
     out
 }
 
-/// Packs a monomial of total degree ≤ 255 in at most 16 variables into a `u128` whose numeric
-/// order is grevlex and which is additive under multiplication.
+/// How the monomials of one product are packed into integer keys whose numeric order is grevlex
+/// and which add under multiplication.
 ///
-/// Byte `k` holds the partial degree `e0 + … + ek`. With equal total degrees, grevlex compares
-/// the last differing exponent, smaller winning, which is the same as the larger partial sum
-/// just below it winning: a lexicographic comparison of the partial sums from the top byte
-/// down. Partial sums of a product are sums of partial sums and stay ≤ 255, so no byte carries.
-#[inline]
-fn pack(m: &Monomial) -> u128 {
-    let mut bytes = [0u8; 16];
-    let exps = m.exps();
-    debug_assert!(exps.len() <= 16 && m.degree() <= 255);
-    let n = exps.len().min(16);
-    bytes[..n].copy_from_slice(&exps[..n]);
-    // Multiplying by 0x0101…01 forms all prefix sums at once; none exceeds 255, so no byte
-    // carries into the next.
-    u128::from_le_bytes(bytes).wrapping_mul(u128::from_le_bytes([1; 16]))
+/// Field `k` (bits `k·bits ..`) holds the partial degree `e0 + … + ek`, for `k < nvars`, so the
+/// top field is the total degree. With equal total degrees, grevlex compares the last differing
+/// exponent, smaller winning, which is the same as the larger partial sum just below it winning:
+/// a lexicographic comparison of the partial sums from the top field down, i.e. the numeric
+/// order of the keys. Partial sums of a product are sums of partial sums, so keys add; they
+/// never exceed the product's total degree, so choosing `bits` to hold that degree means no
+/// field carries into the next.
+///
+/// The width adapts to each product: `nvars` is the longest exponent vector of either operand
+/// (every later exponent is 0, so its partial sums repeat the total degree and need no field),
+/// and `bits` is the width of `deg(a) + deg(b)`. The quaternion products of the engine (degree
+/// ≤ 15, up to 16 variables) then fit a `u64`, and up to 32 variables a `u128`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Packing {
+    nvars: u32,
+    bits: u32,
 }
 
-#[inline]
-fn unpack(key: u128) -> Monomial {
-    // Byte k of `key << 8` is the prefix sum below k, never above byte k of `key`: no borrows.
-    Monomial::from_packed(key - (key << 8), (key >> 120) as u32)
+impl Packing {
+    /// A packing in which every monomial with at most `nvars` exponents and total degree at
+    /// most `max_degree` (≤ 255) fits, or `None` when that needs more than 128 bits.
+    pub(crate) fn new(nvars: usize, max_degree: u32) -> Option<Packing> {
+        if max_degree > 255 {
+            return None;
+        }
+        let bits = (u32::BITS - max_degree.leading_zeros()).max(1);
+        let nvars = u32::try_from(nvars).ok()?;
+        (nvars.checked_mul(bits)? <= 128).then_some(Packing { nvars, bits })
+    }
+
+    /// The packing for `a · b` (`None`: too wide, or a degree above 255).
+    fn for_product(a: &Poly, b: &Poly) -> Option<Packing> {
+        let width = |p: &Poly| p.terms.iter().map(|(m, _)| m.exps().len()).max().unwrap_or(0);
+        Packing::new(width(a).max(width(b)), a.total_degree().saturating_add(b.total_degree()))
+    }
+
+    /// Bits used by a key.
+    pub(crate) fn width(self) -> u32 {
+        self.nvars * self.bits
+    }
+
+    /// The key of `m`, which must have at most `nvars` exponents and a degree that fits a field.
+    #[inline]
+    pub(crate) fn pack(self, m: &Monomial) -> u128 {
+        let exps = m.exps();
+        debug_assert!(exps.len() <= self.nvars as usize && m.degree() < 1 << self.bits);
+        let (mut key, mut sum) = (0u128, 0u128);
+        for k in 0..self.nvars {
+            sum += u128::from(exps.get(k as usize).copied().unwrap_or(0));
+            key |= sum << (k * self.bits);
+        }
+        key
+    }
+
+    /// The monomial whose key is `key`.
+    #[inline]
+    pub(crate) fn unpack(self, key: u128) -> Monomial {
+        let (n, bits) = (self.nvars as usize, self.bits);
+        if n == 0 {
+            return Monomial::one();
+        }
+        let field = (1u128 << bits) - 1;
+        let degree = ((key >> ((self.nvars - 1) * bits)) & field) as u32;
+        // Field k of `key << bits` is the partial sum below k, never above field k of `key`: no
+        // borrows, and the difference holds the exponents themselves. (The top field shifted
+        // out is masked off.)
+        let below = if self.width() == 128 { key << bits } else { (key << bits) & ((1 << self.width()) - 1) };
+        let mut d = key - below;
+        let mut buf = [0u8; 128];
+        for e in &mut buf[..n] {
+            *e = (d & field) as u8;
+            d >>= bits;
+        }
+        Monomial::from_exps_and_degree(&buf[..n], degree)
+    }
+}
+
+/// The integer types keys are held in: the narrowest that fits is the fastest.
+trait Key: Copy + Ord + std::ops::Add<Output = Self> {
+    const BITS: u32;
+    fn from_wide(k: u128) -> Self;
+    fn to_wide(self) -> u128;
+}
+
+impl Key for u64 {
+    const BITS: u32 = 64;
+    #[inline]
+    fn from_wide(k: u128) -> u64 {
+        debug_assert!(k <= u128::from(u64::MAX));
+        k as u64
+    }
+    #[inline]
+    fn to_wide(self) -> u128 {
+        u128::from(self)
+    }
+}
+
+impl Key for u128 {
+    const BITS: u32 = 128;
+    #[inline]
+    fn from_wide(k: u128) -> u128 {
+        k
+    }
+    #[inline]
+    fn to_wide(self) -> u128 {
+        self
+    }
 }
 
 /// Puts row `item` at the root of a max-heap of rows ordered by `head` and restores the heap
 /// property. The heap holds row indices rather than keys so that moving entries is cheap.
 #[inline]
-fn sift_down(heap: &mut [u32], head: &[u128], item: u32) {
+fn sift_down<K: Key>(heap: &mut [u32], head: &[K], item: u32) {
     let len = heap.len();
     let key = head[item as usize];
     let mut pos = 0;
@@ -133,6 +222,61 @@ fn sift_down(heap: &mut [u32], head: &[u128], item: u32) {
         pos = child;
     }
     heap[pos] = item;
+}
+
+/// `a · b` on keys of type `K` (`packing.width() <= K::BITS`), both with at least one term:
+/// the products `a_i·b_j` of row `i` come out in descending order, so a heap over the rows (one
+/// entry each) yields all products in order without ever storing them, and equal monomials
+/// arrive together.
+fn mul_packed<K: Key>(a: &[Term], b: &[Term], packing: Packing) -> Vec<Term> {
+    debug_assert!(packing.width() <= K::BITS && !a.is_empty() && !b.is_empty());
+    let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+    let key = |(m, _): &Term| {
+        let k = packing.pack(m);
+        debug_assert_eq!(&packing.unpack(k), m);
+        K::from_wide(k)
+    };
+    let ka: SmallVec<[K; 16]> = a.iter().map(key).collect();
+    let kb: SmallVec<[K; 32]> = b.iter().map(key).collect();
+    // The packed order must be the monomial order: the terms are strictly descending.
+    debug_assert!(ka.windows(2).all(|w| w[0] > w[1]) && kb.windows(2).all(|w| w[0] > w[1]));
+    // Row i's next product is a_i·b_col[i], with key head[i]. The heads a_i·b_0 start out
+    // descending in i, so the identity permutation is already a valid max-heap.
+    let mut head: SmallVec<[K; 16]> = ka.iter().map(|&k| k + kb[0]).collect();
+    let mut col: SmallVec<[u32; 16]> = SmallVec::from_elem(0, ka.len());
+    let mut heap: SmallVec<[u32; 16]> = (0..ka.len() as u32).collect();
+    let mut out: Vec<Term> = Vec::with_capacity(a.len().saturating_mul(b.len()).min(1 << 16));
+    let mut cur_key = head[0];
+    let mut cur = Rational::zero();
+    while let Some(&i) = heap.first() {
+        let iu = i as usize;
+        let (key, ju) = (head[iu], col[iu] as usize);
+        let c = &a[iu].1 * &b[ju].1;
+        if key == cur_key {
+            cur += &c;
+        } else {
+            if !cur.is_zero() {
+                out.push((packing.unpack(cur_key.to_wide()), cur));
+            }
+            cur_key = key;
+            cur = c;
+        }
+        let next = if ju + 1 < kb.len() {
+            col[iu] += 1;
+            head[iu] = ka[iu] + kb[ju + 1];
+            i
+        } else {
+            match heap.pop() {
+                Some(last) if !heap.is_empty() => last,
+                _ => break,
+            }
+        };
+        sift_down(&mut heap, &head, next);
+    }
+    if !cur.is_zero() {
+        out.push((packing.unpack(cur_key.to_wide()), cur));
+    }
+    out
 }
 
 impl Poly {
@@ -170,7 +314,7 @@ impl Poly {
 
     /// The sum of the given terms, in any order, with repeats and zeros allowed.
     pub fn from_terms(mut terms: Vec<Term>) -> Poly {
-        terms.sort_by(|a, b| b.0.cmp(&a.0));
+        terms.sort_unstable_by(|a, b| b.0.cmp(&a.0));
         let mut out: Vec<Term> = Vec::with_capacity(terms.len());
         for (m, c) in terms {
             match out.last_mut() {
@@ -327,66 +471,12 @@ impl Poly {
             let (m, c) = &other.terms[0];
             return self.mul_monomial(m, c);
         }
-        let width = |p: &Poly| p.terms.iter().map(|(m, _)| m.exps().len()).max();
-        let packable = width(self).max(width(other)).unwrap_or(0) <= 16
-            && self.total_degree().saturating_add(other.total_degree()) <= 255;
-        let p = if packable { self.mul_packed(other) } else { self.mul_generic(other) };
-        debug_assert!(p.is_canonical());
-        p
-    }
-
-    /// Multiplication on packed monomials: the products `a_i·b_j` of row `i` come out in
-    /// descending order, so a heap over the rows (one entry each, keyed by a `u128`) yields
-    /// all products in order without ever storing them, and equal monomials arrive together.
-    /// Keys and coefficients are collected apart and zipped into terms at the end, which
-    /// measured faster than building each term in the loop.
-    fn mul_packed(&self, other: &Poly) -> Poly {
-        let (a, b) =
-            if self.len() <= other.len() { (&self.terms, &other.terms) } else { (&other.terms, &self.terms) };
-        let ka: Vec<u128> = a.iter().map(|(m, _)| pack(m)).collect();
-        let kb: Vec<u128> = b.iter().map(|(m, _)| pack(m)).collect();
-        // Row i's next product is a_i·b_col[i], with key head[i]. The heads a_i·b_0 start out
-        // descending in i, so the identity permutation is already a valid max-heap.
-        let mut head: Vec<u128> = ka.iter().map(|k| k + kb[0]).collect();
-        let mut col: Vec<u32> = vec![0; ka.len()];
-        let mut heap: Vec<u32> = (0..ka.len() as u32).collect();
-        let cap = a.len().saturating_mul(b.len()).min(1 << 16);
-        let mut keys: Vec<u128> = Vec::with_capacity(cap);
-        let mut coeffs: Vec<Rational> = Vec::with_capacity(cap);
-        let mut cur_key = head[0];
-        let mut cur = Rational::zero();
-        while let Some(&i) = heap.first() {
-            let iu = i as usize;
-            let (key, ju) = (head[iu], col[iu] as usize);
-            let c = &a[iu].1 * &b[ju].1;
-            if key == cur_key {
-                cur += &c;
-            } else {
-                if !cur.is_zero() {
-                    keys.push(cur_key);
-                    coeffs.push(cur);
-                }
-                cur_key = key;
-                cur = c;
-            }
-            let next = if ju + 1 < kb.len() {
-                col[iu] += 1;
-                head[iu] = ka[iu] + kb[ju + 1];
-                i
-            } else {
-                match heap.pop() {
-                    Some(last) if !heap.is_empty() => last,
-                    _ => break,
-                }
-            };
-            sift_down(&mut heap, &head, next);
-        }
-        if !cur.is_zero() {
-            keys.push(cur_key);
-            coeffs.push(cur);
-        }
-        let terms = keys.into_iter().map(unpack).zip(coeffs).collect();
-        Poly { terms }
+        let terms = match Packing::for_product(self, other) {
+            Some(k) if k.width() <= 64 => mul_packed::<u64>(&self.terms, &other.terms, k),
+            Some(k) => mul_packed::<u128>(&self.terms, &other.terms, k),
+            None => return self.mul_generic(other),
+        };
+        Poly::from_canonical(terms)
     }
 
     fn mul_generic(&self, other: &Poly) -> Poly {
@@ -736,39 +826,130 @@ mod tests {
         check(&(&big * &other), "q0^200*q1^100 + q0^200 + q1^100 + 1");
     }
 
-    #[test]
-    fn packed_and_generic_agree() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = |n: u64| {
+    /// xorshift64: deterministic pseudo-random numbers below `n`.
+    fn rng(mut seed: u64) -> impl FnMut(u64) -> u64 {
+        move |n: u64| {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
             seed % n
-        };
-        for _ in 0..50 {
-            let mut gen_poly = || {
-                let terms = (0..1 + next(12))
+        }
+    }
+
+    /// A monomial with at most `nvars` exponents and total degree exactly `degree`.
+    fn random_monomial(next: &mut impl FnMut(u64) -> u64, nvars: usize, degree: u32) -> Monomial {
+        let mut exps = vec![0u8; nvars];
+        if nvars > 0 {
+            // Scatter the degree over a random prefix, sometimes piling it on few variables.
+            let len = 1 + next(nvars as u64) as usize;
+            let spots = 1 + next(len as u64) as usize;
+            for _ in 0..degree {
+                let i = if next(2) == 0 {
+                    len - 1 - next(spots as u64) as usize
+                } else {
+                    next(len as u64) as usize
+                };
+                exps[i] += 1;
+            }
+        }
+        mono(&exps)
+    }
+
+    #[test]
+    fn packing_is_grevlex_and_additive() {
+        let mut next = rng(0x9e37_79b9_7f4a_7c15);
+        let mut checked = 0;
+        for bits in 1..=8u32 {
+            let max_degree = (1u32 << bits) - 1;
+            for nvars in [1, 2, 3, 5, 8, 13, 16, 20, 21, 22, 23, 24, 31, 32, 40, 64, 100, 128] {
+                let Some(p) = Packing::new(nvars, max_degree) else {
+                    assert!(nvars as u32 * bits > 128, "{nvars} vars at {bits} bits must fit");
+                    continue;
+                };
+                assert_eq!((p.nvars, p.bits), (nvars as u32, bits));
+                assert!(p.width() <= 128);
+                if bits < 8 {
+                    // One more degree needs one more bit.
+                    assert_eq!(Packing::new(nvars, max_degree + 1).map(|q| q.bits), {
+                        (nvars as u32 * (bits + 1) <= 128).then_some(bits + 1)
+                    });
+                }
+                let ms: Vec<Monomial> = (0..40)
                     .map(|_| {
-                        let exps: Vec<u8> = (0..1 + next(16)).map(|_| next(4) as u8).collect();
+                        let d = next(u64::from(max_degree) + 1) as u32;
+                        random_monomial(&mut next, nvars, d)
+                    })
+                    .chain([Monomial::one(), Monomial::var_pow(Var(nvars as u16 - 1), max_degree as u8)])
+                    .collect();
+                for a in &ms {
+                    let ka = p.pack(a);
+                    assert_eq!(&p.unpack(ka), a, "{bits} bits, {nvars} vars");
+                    assert!(ka >> p.width().min(127) == 0 || p.width() == 128);
+                    for b in &ms {
+                        let kb = p.pack(b);
+                        assert_eq!(ka.cmp(&kb), a.cmp(b), "{a:?} vs {b:?} at {bits} bits, {nvars} vars");
+                        if a.degree() + b.degree() <= max_degree {
+                            assert_eq!(ka + kb, p.pack(&a.mul(b)));
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 100_000);
+        assert_eq!(Packing::new(1, 256), None);
+        assert_eq!(Packing::new(17, 255), None);
+        assert_eq!(Packing::new(16, 255).map(Packing::width), Some(128));
+        assert_eq!(Packing::new(16, 15).map(Packing::width), Some(64));
+        assert_eq!(Packing::new(20, 10).map(Packing::width), Some(80));
+        assert_eq!(Packing::new(0, 0).map(|p| p.unpack(0)), Some(Monomial::one()));
+    }
+
+    #[test]
+    fn packed_and_generic_agree() {
+        let mut next = rng(0x2545_f491_4f6c_dd1d);
+        // (u64 keys, u128 keys, generic) products seen.
+        let mut paths = [0; 3];
+        for round in 0..300 {
+            // Widths across all three paths: few variables, the 16/20/22/23 boundaries, many.
+            let nvars = [4, 12, 16, 20, 22, 23, 30, 40][round % 8];
+            let max_exp = 1 + next(4);
+            let gen_poly = |next: &mut dyn FnMut(u64) -> u64| {
+                let terms = (0..1 + next(14))
+                    .map(|_| {
+                        let exps: Vec<u8> = (0..1 + next(nvars))
+                            .map(|_| (next(3) == 0) as u8 * next(max_exp + 1) as u8)
+                            .collect();
                         (Monomial::from_exps(&exps), r(next(7) as i64 - 3, 1 + next(3) as i64))
                     })
                     .collect();
                 Poly::from_terms(terms)
             };
-            let (a, b) = (gen_poly(), gen_poly());
+            let (a, b) = (gen_poly(&mut next), gen_poly(&mut next));
+            let sq = round % 5 == 0;
+            let b = if sq { a.clone() } else { b };
             if a.len() < 2 || b.len() < 2 {
                 continue;
             }
-            let packed = a.mul_packed(&b);
             let generic = a.mul_generic(&b);
-            assert!(packed.is_canonical());
-            assert_eq!(packed, generic);
+            assert_eq!(a.mul(&b), generic);
+            assert_eq!(b.mul(&a), generic);
+            match Packing::for_product(&a, &b) {
+                Some(k) => {
+                    let wide = Poly::from_canonical(mul_packed::<u128>(&a.terms, &b.terms, k));
+                    assert_eq!(wide, generic);
+                    if k.width() <= 64 {
+                        let narrow = Poly::from_canonical(mul_packed::<u64>(&a.terms, &b.terms, k));
+                        assert_eq!(narrow, generic);
+                        paths[0] += 1;
+                    } else {
+                        paths[1] += 1;
+                    }
+                }
+                None => paths[2] += 1,
+            }
         }
-        for e in
-            [&[][..], &[1], &[0, 0, 3], &[255], &[1; 16], &[0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 9]]
-        {
-            assert_eq!(unpack(pack(&mono(e))), mono(e));
-        }
+        assert!(paths.iter().all(|&n| n > 10), "paths exercised: {paths:?}");
     }
 
     #[test]
