@@ -1,6 +1,6 @@
 //! Verdicts → reports: plain text for the terminal, JSON for machines, Markdown for readers.
 //!
-//! All three read the same [`Replay`](crate::replay::Replay), so they cannot disagree about what
+//! All three read the same [`Replay`], so they cannot disagree about what
 //! was checked.
 
 pub mod json;
