@@ -10,6 +10,14 @@ use versor_engine::{Limits, replay};
 
 /// The source of the crate's kernels, so the document lists exactly what the macro generates.
 pub const KERNELS_RS: &str = include_str!("kernels.rs");
+/// The vector-rotation kernels, built from `engine/derivations/conventions/rotate-vector.versor`.
+pub const ROTATE_RS: &str = include_str!("rotate.rs");
+
+/// Every file of this crate that declares kernels, with the directory its derivation paths are
+/// relative to (the crate's manifest directory, as for the macro).
+pub fn kernel_sources() -> [(&'static str, Option<&'static std::path::Path>); 2] {
+    [(KERNELS_RS, None), (ROTATE_RS, Some(std::path::Path::new(env!("CARGO_MANIFEST_DIR"))))]
+}
 
 /// The command that regenerates `docs/derivation.md`.
 pub const DOC_COMMAND: &str = "cargo run --release -- doc --output docs/derivation.md";
@@ -24,12 +32,17 @@ pub const CONVENTIONS: &[&str] = &[
 
 /// The kernels of this crate, as the document's table lists them.
 pub fn kernel_summaries() -> Vec<KernelSummary> {
-    let Ok(kernels) = versor_engine::kernel::kernels_in(KERNELS_RS, None) else { return Vec::new() };
+    let mut kernels = Vec::new();
+    for (source, base) in kernel_sources() {
+        if let Ok(ks) = versor_engine::kernel::kernels_in(source, base) {
+            kernels.extend(ks.into_iter().flatten());
+        }
+    }
     kernels
         .into_iter()
-        .flatten()
         .map(|k| KernelSummary {
             name: k.name.clone(),
+            derivation: k.derivation.clone(),
             form: k.form.name().to_string(),
             claim: k.claim.clone(),
             ops: k.ops.to_string(),

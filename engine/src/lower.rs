@@ -266,12 +266,17 @@ impl<'a> Lowering<'a> {
             ExprKind::MatLit(rows) => {
                 if rows.len() != 3 || rows.iter().any(|r| r.len() != 3) {
                     let dims: Vec<String> = rows.iter().map(|r| r.len().to_string()).collect();
-                    return self.err(
+                    let mut d = Diagnostic::error(
                         "type",
                         span,
                         format!("a matrix is 3×3; this one has rows of {} entries", dims.join(", ")),
-                        "not 3×3",
-                    );
+                    )
+                    .with_label("not 3×3");
+                    if rows.iter().any(|r| r.len() > 3) {
+                        d = d.with_note(crate::syntax::SPACE_NOTE);
+                    }
+                    self.diags.push(d);
+                    return None;
                 }
                 let flat: Vec<Expr> = rows.iter().flatten().cloned().collect();
                 let ids = self.scalars(&flat, "a matrix entry")?;
@@ -467,6 +472,11 @@ impl<'a> Lowering<'a> {
                     .with_label(format!("{ls} • {rs}"))
                     .with_secondary(le.span, self.describe(le, l))
                     .with_secondary(re.span, self.describe(re, r));
+                    let d = if (ls, rs) == (Scalar, Scalar) {
+                        d.with_note("`·` and `•` are the dot product; multiply scalars with `*` or by juxtaposition (`a b`)")
+                    } else {
+                        d
+                    };
                     self.diags.push(d);
                     return None;
                 }

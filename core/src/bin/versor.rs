@@ -161,7 +161,13 @@ fn run(command: Command) -> Result<ExitCode, String> {
         }
         Command::Emit { claim, derivation, form, signature } => {
             let kernels = match claim {
-                None => versor_engine::kernel::kernels_in(KERNELS_RS, None).map_err(|e| e.to_string())?,
+                None => {
+                    let mut all = Vec::new();
+                    for (source, base) in versor::docgen::kernel_sources() {
+                        all.extend(versor_engine::kernel::kernels_in(source, base).map_err(|e| e.to_string())?);
+                    }
+                    all
+                }
                 Some(claim) => {
                     let mut args = format!("claim = {claim:?}, form = {form:?}");
                     if let Some(d) = derivation {

@@ -4,7 +4,7 @@
 use std::collections::{BTreeSet, HashSet};
 
 use super::monomial::Monomial;
-use super::poly::{Poly, merge_terms};
+use super::poly::{Poly, merge_into};
 use super::rational::Rational;
 
 /// Work allowance for one computation; input can make Buchberger's algorithm arbitrarily
@@ -70,8 +70,10 @@ pub struct GroebnerBasis {
     polys: Vec<Poly>,
 }
 
+type Term = (Monomial, Rational);
+
 /// `c·t·tail(g)` for monic `g`, or `None` if an exponent would overflow.
-fn shifted_tail(g: &Poly, t: &Monomial, c: &Rational) -> Option<Vec<(Monomial, Rational)>> {
+fn shifted_tail(g: &Poly, t: &Monomial, c: &Rational) -> Option<Vec<Term>> {
     g.terms()[1..].iter().map(|(m, k)| Some((m.checked_mul(t)?, k * c))).collect()
 }
 
@@ -81,34 +83,54 @@ fn shifted_tail(g: &Poly, t: &Monomial, c: &Rational) -> Option<Vec<(Monomial, R
 /// `Stop::Overflow`; without, that divisor is simply not used for that term, so the result is
 /// still congruent to `p` (sound), only possibly not fully reduced.
 fn normal_form(basis: &[Poly], p: &Poly, meter: &mut Meter<'_>, strict: bool) -> Result<Poly, Stop> {
-    let mut rem: Vec<(Monomial, Rational)> = Vec::new();
-    let mut work: Vec<(Monomial, Rational)> = p.terms().to_vec();
+    let mut rem: Vec<Term> = Vec::new();
+    let mut work: Vec<Term> = p.terms().to_vec();
+    // Each reduction merges the rest of `work` with a shifted tail into `spare`, and the two
+    // swap: two buffers for the whole reduction instead of one allocation per step.
+    let mut spare: Vec<Term> = Vec::new();
     let mut start = 0;
     // Terms before `start` have been moved to `rem`; reducing the term at `start` only touches
     // smaller monomials, so the remainder is final once written.
     while start < work.len() {
         let (m, c) = &work[start];
-        let mut reduced = None;
+        let mut step: Option<(&Poly, Monomial, Option<Vec<Term>>)> = None;
         for g in basis {
             let Some((lm, _)) = g.leading() else { continue };
             let Some(t) = m.div(lm) else { continue };
+            // Every tail monomial u has deg u ≤ deg lm, so an exponent of t·u is at most
+            // deg t + deg lm = deg m: up to 255 nothing can overflow and the tail is formed
+            // lazily while merging. Beyond, it is formed (checked) up front.
+            if m.degree() <= 255 {
+                step = Some((g, t, None));
+                break;
+            }
             match shifted_tail(g, &t, &-c) {
                 Some(tail) => {
-                    reduced = Some(tail);
+                    step = Some((g, t, Some(tail)));
                     break;
                 }
                 None if strict => return Err(Stop::Overflow),
                 None => {}
             }
         }
-        match reduced {
-            Some(tail) => {
+        match step {
+            Some((g, t, tail)) => {
                 meter.step()?;
-                work = merge_terms(&work[start + 1..], &tail, false);
+                let neg = -c;
+                spare.clear();
+                let rest = work.drain(start + 1..);
+                match tail {
+                    Some(tail) => merge_into(&mut spare, rest, tail),
+                    None => {
+                        let tail = g.terms()[1..].iter().map(|(u, k)| (u.mul(&t), k * &neg));
+                        merge_into(&mut spare, rest, tail);
+                    }
+                }
+                std::mem::swap(&mut work, &mut spare);
                 start = 0;
             }
             None => {
-                rem.push(work[start].clone());
+                rem.push(std::mem::replace(&mut work[start], (Monomial::one(), Rational::zero())));
                 start += 1;
             }
         }
@@ -121,8 +143,10 @@ fn s_poly(f: &Poly, g: &Poly, lcm: &Monomial) -> Option<Poly> {
     let (lf, lg) = (f.leading()?.0, g.leading()?.0);
     let one = Rational::one();
     let a = shifted_tail(f, &lcm.div(lf)?, &one)?;
-    let b = shifted_tail(g, &lcm.div(lg)?, &one)?;
-    Some(Poly::from_canonical(merge_terms(&a, &b, true)))
+    let b = shifted_tail(g, &lcm.div(lg)?, &-one)?;
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    merge_into(&mut out, a, b);
+    Some(Poly::from_canonical(out))
 }
 
 /// The leading monomial (1 for 0, which never occurs in a basis).

@@ -11,55 +11,24 @@ use std::fmt;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Var(pub u16);
 
-/// Exponent vectors up to this length are stored inline (the whole [`Monomial`] is then 32
-/// bytes and cloning it is a copy).
-pub(crate) const INLINE: usize = 22;
+/// Exponent vectors up to this length are stored inline.
+pub(crate) const INLINE: usize = 24;
 
-/// The exponent vector of a [`Monomial`], trailing zeros trimmed.
-///
-/// The representation is canonical: a vector of length ≤ [`INLINE`] is always `Inline`, with
-/// zeros past `len`, and only longer ones go to the heap. So the derived `Eq`/`Hash` are
-/// structural, and inline arithmetic can work on the whole buffer without looking at `len`.
+/// The inline exponent buffer, word-aligned so that moving and cloning a monomial are word
+/// copies (a byte-aligned buffer is copied with overlapping partial moves that stall on
+/// store-to-load forwarding).
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+#[repr(align(8))]
+struct Buf([u8; INLINE]);
+
+/// The representation, canonical so that the derived `Eq`/`Hash` are structural: a vector of
+/// length ≤ [`INLINE`] is always `Inline`, with zeros past `len` (so inline arithmetic can work
+/// on the whole buffer), and only longer ones go to the heap. The exponent vector never ends in
+/// a zero, and `degree` is its sum (saturating; inline sums are at most 24 · 255).
 #[derive(Clone, PartialEq, Eq, Hash)]
-enum Exps {
-    Inline { len: u8, buf: [u8; INLINE] },
-    Heap(Box<[u8]>),
-}
-
-impl Exps {
-    #[inline]
-    fn as_slice(&self) -> &[u8] {
-        match self {
-            Exps::Inline { len, buf } => &buf[..usize::from(*len)],
-            Exps::Heap(v) => v,
-        }
-    }
-
-    /// From a vector whose trailing zeros are already trimmed.
-    #[inline]
-    fn from_trimmed(exps: &[u8]) -> Exps {
-        debug_assert!(exps.last() != Some(&0));
-        if exps.len() <= INLINE {
-            let mut buf = [0u8; INLINE];
-            buf[..exps.len()].copy_from_slice(exps);
-            Exps::Inline { len: exps.len() as u8, buf }
-        } else {
-            Exps::Heap(exps.into())
-        }
-    }
-
-    /// From any vector, trimming trailing zeros.
-    #[inline]
-    fn from_untrimmed(exps: &[u8]) -> Exps {
-        Exps::from_trimmed(trim(exps))
-    }
-
-    /// From a full inline buffer, trimming.
-    #[inline]
-    fn from_buf(buf: [u8; INLINE]) -> Exps {
-        let len = buf.iter().rposition(|&e| e != 0).map_or(0, |i| i + 1);
-        Exps::Inline { len: len as u8, buf }
-    }
+enum Repr {
+    Inline { len: u8, degree: u16, buf: Buf },
+    Heap { degree: u32, exps: Box<[u8]> },
 }
 
 fn trim(exps: &[u8]) -> &[u8] {
@@ -74,10 +43,10 @@ fn degree_of(exps: &[u8]) -> u32 {
 /// A power product `x0^e0 · x1^e1 · …` with one byte per exponent.
 ///
 /// Exponents are stored densely because the engine's polynomials have few variables, and inline
-/// up to 22 of them so that monomial arithmetic does not allocate and cloning is a copy.
-/// Trailing zero exponents are always trimmed, so equal monomials have equal vectors and the
-/// derived `Eq`/`Hash` are structural; the cached total degree is a function of the vector, so
-/// it keeps them consistent.
+/// up to 24 of them (in 32 bytes) so that monomial arithmetic does not allocate and cloning is a
+/// copy. Trailing zero exponents are always trimmed, so equal monomials have equal vectors and
+/// the derived `Eq`/`Hash` are structural; the cached total degree is a function of the vector,
+/// so it keeps them consistent.
 ///
 /// The order ([`Ord`]) is graded reverse lexicographic with `Var(0) > Var(1) > …`: the larger
 /// total degree wins; on a tie, the monomial with the *smaller* exponent in the last variable
@@ -88,17 +57,54 @@ fn degree_of(exps: &[u8]) -> u32 {
 /// layer checks `max_degree ≤ 255` before multiplying), and [`Monomial::checked_mul`] is there
 /// for everyone else.
 #[derive(Clone, PartialEq, Eq, Hash)]
-pub struct Monomial {
-    exps: Exps,
-    degree: u32,
-}
+pub struct Monomial(Repr);
 
 impl Monomial {
+    /// From a full inline buffer (trailing zeros allowed) and its length once trimmed and its
+    /// degree, both already known.
+    #[inline(always)]
+    fn inline(buf: [u8; INLINE], len: usize, degree: u32) -> Monomial {
+        debug_assert!(len <= INLINE && degree <= 24 * 255);
+        Monomial(Repr::Inline { len: len as u8, degree: degree as u16, buf: Buf(buf) })
+    }
+
+    /// From an exponent vector whose trailing zeros are trimmed and whose degree is known.
+    #[inline]
+    fn from_trimmed(exps: &[u8], degree: u32) -> Monomial {
+        debug_assert!(exps.last() != Some(&0));
+        if exps.len() <= INLINE {
+            let mut buf = [0u8; INLINE];
+            buf[..exps.len()].copy_from_slice(exps);
+            Monomial::inline(buf, exps.len(), degree)
+        } else {
+            Monomial(Repr::Heap { degree, exps: exps.into() })
+        }
+    }
+
     /// Builds from an exponent vector (trailing zeros allowed) whose total degree is already
     /// known.
     #[inline]
     pub(crate) fn from_exps_and_degree(exps: &[u8], degree: u32) -> Monomial {
-        let m = Monomial { exps: Exps::from_untrimmed(exps), degree };
+        let m = Monomial::from_trimmed(trim(exps), degree);
+        debug_assert!(m.is_canonical());
+        m
+    }
+
+    /// Builds from exponents packed little-endian in words (byte `i` is the exponent of
+    /// `Var(i)`), whose total degree is already known.
+    #[inline(always)]
+    pub(crate) fn from_words(words: [u64; 3], degree: u32) -> Monomial {
+        let len = match words {
+            [0, 0, 0] => 0,
+            [w, 0, 0] => 8 - w.leading_zeros() as usize / 8,
+            [_, w, 0] => 16 - w.leading_zeros() as usize / 8,
+            [_, _, w] => 24 - w.leading_zeros() as usize / 8,
+        };
+        let mut buf = [0u8; INLINE];
+        buf[..8].copy_from_slice(&words[0].to_le_bytes());
+        buf[8..16].copy_from_slice(&words[1].to_le_bytes());
+        buf[16..].copy_from_slice(&words[2].to_le_bytes());
+        let m = Monomial::inline(buf, len, degree);
         debug_assert!(m.is_canonical());
         m
     }
@@ -106,7 +112,7 @@ impl Monomial {
     /// The empty product, 1.
     #[inline]
     pub fn one() -> Monomial {
-        Monomial { exps: Exps::Inline { len: 0, buf: [0; INLINE] }, degree: 0 }
+        Monomial::inline([0; INLINE], 0, 0)
     }
 
     /// The variable `v` itself.
@@ -122,7 +128,7 @@ impl Monomial {
         let i = usize::from(v.0);
         let mut exps = vec![0u8; i + 1];
         exps[i] = e;
-        Monomial { exps: Exps::from_trimmed(&exps), degree: u32::from(e) }
+        Monomial::from_trimmed(&exps, u32::from(e))
     }
 
     /// The monomial with exponent `exps[i]` on `Var(i)` (trailing zeros allowed).
@@ -130,13 +136,16 @@ impl Monomial {
     /// Only indices up to 65535 can be named by a [`Var`]; exponents beyond are kept (so the
     /// value is faithful) but [`Monomial::vars`] does not list them.
     pub fn from_exps(exps: &[u8]) -> Monomial {
-        Monomial { exps: Exps::from_untrimmed(exps), degree: degree_of(exps) }
+        Monomial::from_trimmed(trim(exps), degree_of(exps))
     }
 
     /// The exponent vector, without trailing zeros.
     #[inline]
     pub fn exps(&self) -> &[u8] {
-        self.exps.as_slice()
+        match &self.0 {
+            Repr::Inline { len, buf, .. } => &buf.0[..usize::from(*len)],
+            Repr::Heap { exps, .. } => exps,
+        }
     }
 
     /// The exponent of `v`.
@@ -148,32 +157,37 @@ impl Monomial {
     /// Total degree (the sum of the exponents).
     #[inline]
     pub fn degree(&self) -> u32 {
-        self.degree
+        match &self.0 {
+            Repr::Inline { degree, .. } => u32::from(*degree),
+            Repr::Heap { degree, .. } => *degree,
+        }
     }
 
     /// Whether this is 1.
     #[inline]
     pub fn is_one(&self) -> bool {
-        self.degree == 0 && self.exps().is_empty()
+        matches!(self.0, Repr::Inline { len: 0, .. })
     }
 
     /// The product, or `None` if some exponent would exceed 255.
     #[inline]
     pub fn checked_mul(&self, other: &Monomial) -> Option<Monomial> {
-        let degree = self.degree.saturating_add(other.degree);
-        if let (Exps::Inline { len: la, buf: a }, Exps::Inline { len: lb, buf: b }) =
-            (&self.exps, &other.exps)
+        if let (
+            Repr::Inline { len: la, degree: da, buf: a },
+            Repr::Inline { len: lb, degree: db, buf: b },
+        ) = (&self.0, &other.0)
         {
             // Whole-buffer arithmetic (the padding is zeros), which the compiler vectorises.
             let mut buf = [0u8; INLINE];
             let mut overflow = false;
             for i in 0..INLINE {
-                let (s, o) = a[i].overflowing_add(b[i]);
+                let (s, o) = a.0[i].overflowing_add(b.0[i]);
                 buf[i] = s;
                 overflow |= o;
             }
             // No trailing zeros can appear: the longer vector's last entry only grows.
-            return (!overflow).then_some(Monomial { exps: Exps::Inline { len: *la.max(lb), buf }, degree });
+            let (len, degree) = (usize::from(*la.max(lb)), u32::from(*da) + u32::from(*db));
+            return (!overflow).then(|| Monomial::inline(buf, len, degree));
         }
         let (long, short) =
             if self.exps().len() >= other.exps().len() { (self, other) } else { (other, self) };
@@ -181,7 +195,7 @@ impl Monomial {
         for (e, &s) in exps.iter_mut().zip(short.exps()) {
             *e = e.checked_add(s)?;
         }
-        Some(Monomial { exps: Exps::from_trimmed(&exps), degree })
+        Some(Monomial::from_trimmed(&exps, self.degree().saturating_add(other.degree())))
     }
 
     /// The product.
@@ -203,14 +217,13 @@ impl Monomial {
 
     /// Whether `self` divides `other`.
     pub fn divides(&self, other: &Monomial) -> bool {
-        if self.degree > other.degree {
-            return false;
-        }
-        if let (Exps::Inline { buf: a, .. }, Exps::Inline { buf: b, .. }) = (&self.exps, &other.exps) {
-            return a.iter().zip(b).fold(true, |ok, (x, y)| ok & (x <= y));
+        if let (Repr::Inline { buf: a, degree: da, .. }, Repr::Inline { buf: b, degree: db, .. }) =
+            (&self.0, &other.0)
+        {
+            return da <= db && a.0.iter().zip(&b.0).fold(true, |ok, (x, y)| ok & (x <= y));
         }
         let (a, b) = (self.exps(), other.exps());
-        a.len() <= b.len() && a.iter().zip(b).all(|(x, y)| x <= y)
+        self.degree() <= other.degree() && a.len() <= b.len() && a.iter().zip(b).all(|(x, y)| x <= y)
     }
 
     /// `self / other` when `other` divides `self`.
@@ -218,19 +231,20 @@ impl Monomial {
         if !other.divides(self) {
             return None;
         }
-        let degree = self.degree - other.degree;
-        if let (Exps::Inline { buf: a, .. }, Exps::Inline { buf: b, .. }) = (&self.exps, &other.exps) {
+        let degree = self.degree() - other.degree();
+        if let (Repr::Inline { buf: a, .. }, Repr::Inline { buf: b, .. }) = (&self.0, &other.0) {
             let mut buf = [0u8; INLINE];
             for i in 0..INLINE {
-                buf[i] = a[i] - b[i];
+                buf[i] = a.0[i] - b.0[i];
             }
-            return Some(Monomial { exps: Exps::from_buf(buf), degree });
+            let len = trim(&buf).len();
+            return Some(Monomial::inline(buf, len, degree));
         }
         let mut exps = self.exps().to_vec();
         for (e, &o) in exps.iter_mut().zip(other.exps()) {
             *e -= o;
         }
-        Some(Monomial { exps: Exps::from_untrimmed(&exps), degree })
+        Some(Monomial::from_trimmed(trim(&exps), degree))
     }
 
     /// Least common multiple (exponent-wise maximum).
@@ -278,16 +292,16 @@ impl Monomial {
         Monomial::from_exps(&exps)
     }
 
-    /// Whether the private invariants hold (trimmed vector stored inline exactly when it is
-    /// short, zero padding, consistent degree cache).
+    /// Whether the private invariants hold: trimmed vector, stored inline exactly when it is
+    /// short and then zero-padded, consistent degree cache.
     pub(crate) fn is_canonical(&self) -> bool {
-        let repr = match &self.exps {
-            Exps::Inline { len, buf } => {
-                usize::from(*len) <= INLINE && buf[usize::from(*len)..].iter().all(|&e| e == 0)
+        let repr = match &self.0 {
+            Repr::Inline { len, buf, .. } => {
+                usize::from(*len) <= INLINE && buf.0[usize::from(*len)..].iter().all(|&e| e == 0)
             }
-            Exps::Heap(v) => v.len() > INLINE,
+            Repr::Heap { exps, .. } => exps.len() > INLINE,
         };
-        repr && self.exps().last() != Some(&0) && self.degree == degree_of(self.exps())
+        repr && self.exps().last() != Some(&0) && self.degree() == degree_of(self.exps())
     }
 }
 
@@ -300,18 +314,22 @@ fn overflow_panic() -> ! {
 impl Ord for Monomial {
     #[inline]
     fn cmp(&self, other: &Monomial) -> Ordering {
-        self.degree.cmp(&other.degree).then_with(|| {
-            if let (Exps::Inline { len: la, buf: a }, Exps::Inline { len: lb, buf: b }) =
-                (&self.exps, &other.exps)
-            {
-                // Both are zero-padded, so compare from the longer length down.
+        if let (
+            Repr::Inline { len: la, degree: da, buf: a },
+            Repr::Inline { len: lb, degree: db, buf: b },
+        ) = (&self.0, &other.0)
+        {
+            // Both are zero-padded, so compare from the longer length down.
+            return da.cmp(db).then_with(|| {
                 for i in (0..usize::from(*la.max(lb))).rev() {
-                    if a[i] != b[i] {
-                        return b[i].cmp(&a[i]);
+                    if a.0[i] != b.0[i] {
+                        return b.0[i].cmp(&a.0[i]);
                     }
                 }
-                return Ordering::Equal;
-            }
+                Ordering::Equal
+            });
+        }
+        self.degree().cmp(&other.degree()).then_with(|| {
             let (a, b) = (self.exps(), other.exps());
             // Past the shorter vector the shorter one has zeros, which is the smaller exponent.
             let n = a.len().min(b.len());

@@ -8,7 +8,7 @@ use std::ops::{Add, Mul, Neg, Sub};
 
 use smallvec::SmallVec;
 
-use super::monomial::{Monomial, Var};
+use super::monomial::{INLINE, Monomial, Var};
 use super::rational::Rational;
 
 /// A polynomial with rational coefficients, always in canonical form.
@@ -55,7 +55,7 @@ pub enum PolyStyle {
 type Term = (Monomial, Rational);
 
 /// Merges two canonical term lists into `a + b` (or `a − b`).
-pub(crate) fn merge_terms(a: &[Term], b: &[Term], negate_b: bool) -> Vec<Term> {
+fn merge_terms(a: &[Term], b: &[Term], negate_b: bool) -> Vec<Term> {
     let mut out = Vec::with_capacity(a.len() + b.len());
     let (mut i, mut j) = (0, 0);
     while i < a.len() && j < b.len() {
@@ -86,6 +86,49 @@ pub(crate) fn merge_terms(a: &[Term], b: &[Term], negate_b: bool) -> Vec<Term> {
         out.extend_from_slice(&b[j..]);
     }
     out
+}
+
+/// Appends the sum of two descending streams of terms (each with distinct monomials) to `out`,
+/// moving the terms rather than cloning them; equal monomials are added and zero sums dropped.
+pub(crate) fn merge_into(
+    out: &mut Vec<Term>,
+    a: impl IntoIterator<Item = Term>,
+    b: impl IntoIterator<Item = Term>,
+) {
+    let (mut a, mut b) = (a.into_iter(), b.into_iter());
+    let (mut x, mut y) = (a.next(), b.next());
+    loop {
+        match (x, y) {
+            (Some(s), Some(t)) => match s.0.cmp(&t.0) {
+                Ordering::Greater => {
+                    out.push(s);
+                    (x, y) = (a.next(), Some(t));
+                }
+                Ordering::Less => {
+                    out.push(t);
+                    (x, y) = (Some(s), b.next());
+                }
+                Ordering::Equal => {
+                    let c = &s.1 + &t.1;
+                    if !c.is_zero() {
+                        out.push((s.0, c));
+                    }
+                    (x, y) = (a.next(), b.next());
+                }
+            },
+            (Some(s), None) => {
+                out.push(s);
+                out.extend(a);
+                return;
+            }
+            (None, Some(t)) => {
+                out.push(t);
+                out.extend(b);
+                return;
+            }
+            (None, None) => return,
+        }
+    }
 }
 
 /// How the monomials of one product are packed into integer keys whose numeric order is grevlex
@@ -169,10 +212,19 @@ impl Packing {
 }
 
 /// The integer types keys are held in: the narrowest that fits is the fastest.
-trait Key: Copy + Ord + std::ops::Add<Output = Self> {
+trait Key:
+    Copy
+    + Ord
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Shl<u32, Output = Self>
+    + std::ops::Shr<u32, Output = Self>
+{
     const BITS: u32;
     fn from_wide(k: u128) -> Self;
     fn to_wide(self) -> u128;
+    /// The low 8 bits.
+    fn low_byte(self) -> u8;
 }
 
 impl Key for u64 {
@@ -186,6 +238,10 @@ impl Key for u64 {
     fn to_wide(self) -> u128 {
         u128::from(self)
     }
+    #[inline]
+    fn low_byte(self) -> u8 {
+        self as u8
+    }
 }
 
 impl Key for u128 {
@@ -198,24 +254,64 @@ impl Key for u128 {
     fn to_wide(self) -> u128 {
         self
     }
+    #[inline]
+    fn low_byte(self) -> u8 {
+        self as u8
+    }
 }
 
-/// Puts row `item` at the root of a max-heap of rows ordered by `head` and restores the heap
-/// property. The heap holds row indices rather than keys so that moving entries is cheap.
+impl Packing {
+    /// [`Packing::unpack`] on a key of type `K`, for the inner loop of [`mul_packed`].
+    #[inline(always)]
+    fn unpack_key<K: Key>(self, key: K) -> Monomial {
+        let (n, bits) = (self.nvars as usize, self.bits);
+        if n == 0 || n > INLINE {
+            return self.unpack(key.to_wide());
+        }
+        let field = 0xff >> (8 - bits); // 1 ≤ bits ≤ 8
+        let top = (self.nvars - 1) * bits;
+        let degree = u32::from((key >> top).low_byte() & field);
+        // As in `unpack`: subtracting the key shifted up one field leaves the exponents. The
+        // top field shifted out must go: shift it off the top instead of masking.
+        let spare = K::BITS - self.width();
+        let mut d = key - (((key << bits) << spare) >> spare);
+        // Gather eight exponents at a time in a register: the monomial is then written with
+        // word stores (byte stores followed by the wide loads that move it stall).
+        let mut words = [0u64; 3];
+        for (w, word) in words.iter_mut().enumerate() {
+            let (lo, hi) = (8 * w, (8 * w + 8).min(n));
+            let mut acc = 0u64;
+            for k in lo..hi {
+                acc |= u64::from(d.low_byte() & field) << (8 * (k - lo));
+                d = d >> bits;
+            }
+            *word = acc;
+        }
+        Monomial::from_words(words, degree)
+    }
+}
+
+/// A heap entry: the key of row `row`'s next product.
+#[derive(Clone, Copy)]
+struct Head<K> {
+    key: K,
+    row: u32,
+}
+
+/// Replaces the root of the max-heap `heap` by `item` and restores the heap property.
 #[inline]
-fn sift_down<K: Key>(heap: &mut [u32], head: &[K], item: u32) {
+fn sift_down<K: Key>(heap: &mut [Head<K>], item: Head<K>) {
     let len = heap.len();
-    let key = head[item as usize];
     let mut pos = 0;
     loop {
         let mut child = 2 * pos + 1;
         if child >= len {
             break;
         }
-        if child + 1 < len && head[heap[child + 1] as usize] > head[heap[child] as usize] {
+        if child + 1 < len && heap[child + 1].key > heap[child].key {
             child += 1;
         }
-        if head[heap[child] as usize] <= key {
+        if heap[child].key <= item.key {
             break;
         }
         heap[pos] = heap[child];
@@ -224,10 +320,29 @@ fn sift_down<K: Key>(heap: &mut [u32], head: &[K], item: u32) {
     heap[pos] = item;
 }
 
-/// `a · b` on keys of type `K` (`packing.width() <= K::BITS`), both with at least one term:
-/// the products `a_i·b_j` of row `i` come out in descending order, so a heap over the rows (one
-/// entry each) yields all products in order without ever storing them, and equal monomials
-/// arrive together.
+/// Appends `item` to the max-heap `heap` and restores the heap property.
+#[inline]
+fn sift_up<K: Key>(heap: &mut SmallVec<[Head<K>; 16]>, item: Head<K>) {
+    let mut pos = heap.len();
+    heap.push(item);
+    while pos > 0 {
+        let parent = (pos - 1) / 2;
+        if heap[parent].key >= item.key {
+            break;
+        }
+        heap[pos] = heap[parent];
+        pos = parent;
+    }
+    heap[pos] = item;
+}
+
+/// `a · b` on keys of type `K` (`packing.width() <= K::BITS`), both with at least one term.
+///
+/// The products `a_i·b_j` of row `i` come out in descending order, so a max-heap over the rows
+/// (one entry each: the row's next product) yields all products in order without ever storing
+/// them, and equal monomials arrive together. Row `i + 1` only enters the heap once row `i` has
+/// taken its first step (its head `a_{i+1}·b_0` is below `a_i·b_0`), which keeps the heap as
+/// small as the overlap of the rows.
 fn mul_packed<K: Key>(a: &[Term], b: &[Term], packing: Packing) -> Vec<Term> {
     debug_assert!(packing.width() <= K::BITS && !a.is_empty() && !b.is_empty());
     let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
@@ -240,43 +355,49 @@ fn mul_packed<K: Key>(a: &[Term], b: &[Term], packing: Packing) -> Vec<Term> {
     let kb: SmallVec<[K; 32]> = b.iter().map(key).collect();
     // The packed order must be the monomial order: the terms are strictly descending.
     debug_assert!(ka.windows(2).all(|w| w[0] > w[1]) && kb.windows(2).all(|w| w[0] > w[1]));
-    // Row i's next product is a_i·b_col[i], with key head[i]. The heads a_i·b_0 start out
-    // descending in i, so the identity permutation is already a valid max-heap.
-    let mut head: SmallVec<[K; 16]> = ka.iter().map(|&k| k + kb[0]).collect();
+    // Row i's next product is a_i·b_col[i].
     let mut col: SmallVec<[u32; 16]> = SmallVec::from_elem(0, ka.len());
-    let mut heap: SmallVec<[u32; 16]> = (0..ka.len() as u32).collect();
-    let mut out: Vec<Term> = Vec::with_capacity(a.len().saturating_mul(b.len()).min(1 << 16));
-    let mut cur_key = head[0];
+    let mut heap: SmallVec<[Head<K>; 16]> = SmallVec::new();
+    heap.push(Head { key: ka[0] + kb[0], row: 0 });
+    // Keys and coefficients are collected apart and made into terms at the end, in a loop of
+    // its own: measured faster than building each monomial in this one.
+    let cap = a.len().saturating_mul(b.len()).min(1 << 16);
+    let mut keys: Vec<K> = Vec::with_capacity(cap);
+    let mut coeffs: Vec<Rational> = Vec::with_capacity(cap);
+    let mut cur_key = heap[0].key;
     let mut cur = Rational::zero();
-    while let Some(&i) = heap.first() {
-        let iu = i as usize;
-        let (key, ju) = (head[iu], col[iu] as usize);
-        let c = &a[iu].1 * &b[ju].1;
+    while let Some(&Head { key, row }) = heap.first() {
+        let i = row as usize;
+        let j = col[i] as usize;
+        let c = &a[i].1 * &b[j].1;
         if key == cur_key {
             cur += &c;
         } else {
             if !cur.is_zero() {
-                out.push((packing.unpack(cur_key.to_wide()), cur));
+                keys.push(cur_key);
+                coeffs.push(cur);
             }
             cur_key = key;
             cur = c;
         }
-        let next = if ju + 1 < kb.len() {
-            col[iu] += 1;
-            head[iu] = ka[iu] + kb[ju + 1];
-            i
+        if j + 1 < kb.len() {
+            col[i] += 1;
+            sift_down(&mut heap, Head { key: ka[i] + kb[j + 1], row });
         } else {
-            match heap.pop() {
-                Some(last) if !heap.is_empty() => last,
-                _ => break,
+            let last = heap.pop().unwrap_or(Head { key, row });
+            if !heap.is_empty() {
+                sift_down(&mut heap, last);
             }
-        };
-        sift_down(&mut heap, &head, next);
+        }
+        if j == 0 && i + 1 < ka.len() {
+            sift_up(&mut heap, Head { key: ka[i + 1] + kb[0], row: row + 1 });
+        }
     }
     if !cur.is_zero() {
-        out.push((packing.unpack(cur_key.to_wide()), cur));
+        keys.push(cur_key);
+        coeffs.push(cur);
     }
-    out
+    keys.into_iter().map(|k| packing.unpack_key(k)).zip(coeffs).collect()
 }
 
 impl Poly {
@@ -884,6 +1005,10 @@ mod tests {
                 for a in &ms {
                     let ka = p.pack(a);
                     assert_eq!(&p.unpack(ka), a, "{bits} bits, {nvars} vars");
+                    assert_eq!(&p.unpack_key(ka), a);
+                    if p.width() <= 64 {
+                        assert_eq!(&p.unpack_key(ka as u64), a);
+                    }
                     assert!(ka >> p.width().min(127) == 0 || p.width() == 128);
                     for b in &ms {
                         let kb = p.pack(b);

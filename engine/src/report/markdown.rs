@@ -16,6 +16,7 @@ use crate::syntax::ast::{BinOp, Expr, ExprKind, Pattern, Stmt, StmtKind};
 /// A generated kernel, as the document lists it.
 pub struct KernelSummary {
     pub name: String,
+    pub derivation: String,
     pub form: String,
     pub claim: String,
     pub ops: String,
@@ -114,11 +115,13 @@ pub fn render(r: &Replay, opts: &Options) -> String {
         }
         let _ = writeln!(out, "| kernel | built from | form | relies on | cost |");
         let _ = writeln!(out, "|---|---|---|---|---|");
+        let derivation = |d: &str| d.rsplit('/').next().unwrap_or(d).to_string();
         for k in &opts.kernels {
             let _ = writeln!(
                 out,
-                "| `{}` | ({}) | {} | {} | {} |",
+                "| `{}` | `{}` ({}) | {} | {} | {} |",
                 k.name,
+                derivation(&k.derivation),
                 k.claim,
                 k.form,
                 if k.hypotheses.is_empty() { "nothing".to_string() } else { paren_labels(&k.hypotheses) },

@@ -18,6 +18,16 @@ pub fn render(r: &Replay, diagnostics: bool) -> String {
     let s = r.summary();
     let _ = writeln!(out, "versor verify {}", r.file_name);
     let _ = writeln!(out);
+    // Column widths: labels and verdicts as wide as the widest (at least the annex's).
+    let lw = r.items.iter().filter_map(|i| i.label.as_ref()).map(|l| l.chars().count() + 2).max().unwrap_or(0).max(8);
+    let sw = r
+        .items
+        .iter()
+        .filter(|i| !i.links.is_empty())
+        .map(|i| verdict_word(&crate::check::Verdict::HoldsUnder(item_hypotheses(i))).chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(30);
     for item in &r.items {
         let label = item.label.as_ref().map_or(String::new(), |l| format!("({l})"));
         let first_line = |span: crate::Span| {
@@ -54,19 +64,19 @@ pub fn render(r: &Replay, diagnostics: bool) -> String {
             Some(e) => truncate(&e.printed, 64),
             None => first_line(item.span),
         };
-        let _ = writeln!(out, "{:<8} {:<30} {:<8} {}", label, status, mark, text);
+        let _ = writeln!(out, "{:<lw$} {:<sw$} {:<8} {}", label, status, mark, text, lw = lw, sw = sw);
         if item.links.len() > 1 || item.links.iter().any(|l| !l.verdict.holds()) {
             for l in &item.links {
                 if item.links.len() > 1 {
                     let lt = format!("{} = {}", squash(r.text(l.lhs_span)), squash(r.text(l.rhs_span)));
                     let _ =
-                        writeln!(out, "{:<8}   {:<28} {}", "", verdict_word(&l.verdict), truncate(&lt, 70));
+                        writeln!(out, "{:<lw$}   {:<w$} {}", "", verdict_word(&l.verdict), truncate(&lt, 70), w = sw - 2);
                 }
                 for line in failure_lines(r, &l.verdict, PolyStyle::Unicode) {
-                    let _ = writeln!(out, "{:<8}     {}", "", line);
+                    let _ = writeln!(out, "{:<lw$}     {}", "", line);
                 }
                 if let Verdict::Undecided(why) = &l.verdict {
-                    let _ = writeln!(out, "{:<8}     {}", "", why);
+                    let _ = writeln!(out, "{:<lw$}     {}", "", why);
                 }
             }
         }

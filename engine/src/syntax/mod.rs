@@ -5,3 +5,4 @@ mod lexer;
 mod parser;
 
 pub use parser::parse;
+pub(crate) use parser::SPACE_NOTE;

@@ -14,6 +14,7 @@
 //! reports goes into the erratum rather than into the file's diagnostics.
 
 mod expr;
+pub(crate) use expr::SPACE_NOTE;
 mod split;
 
 use super::ast::{Erratum, File, Ident, Label, Pattern, Stmt, StmtKind};

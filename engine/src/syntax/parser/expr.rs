@@ -588,4 +588,9 @@ fn ragged_rows(first: &[Node], bad: &[Node]) -> Diagnostic {
     )
     .with_label("row of a different length")
     .with_secondary(span(first), "first row")
+    .with_note(SPACE_NOTE)
 }
+
+/// Why a matrix or vector has more entries than meant.
+pub(crate) const SPACE_NOTE: &str = "inside [ ] and ⟨ ⟩ a space separates entries: write products \
+                                     without spaces (`2q1q2`) or in parentheses (`(2 x y)`)";
