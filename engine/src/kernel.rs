@@ -385,6 +385,7 @@ pub fn generate(
     }
     let claim_verdict = link.verdict.clone();
     let lhs_text = r.text(link.lhs_span).to_string();
+    let lhs_node = link.nodes.map(|(l, _)| l);
     let Some((value, _)) = link.values.clone() else {
         return Err(err_at(claim_lit.span(), format!("({label}) has no value to build from")));
     };
@@ -583,8 +584,23 @@ pub fn generate(
 
     // Straight-line program, then an exact re-check that it computes the verified entries.
     let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
-    let slp = build::build(&named, &entries.num, &entries.den).map_err(|m| err_at(sig.span(), m))?;
-    verify_program(&slp, &named, &entries).map_err(|m| err_at(sig.span(), format!("internal error: {m}")))?;
+    let expanded = build::build(&named, &entries.num, &entries.den).map_err(|m| err_at(sig.span(), m))?;
+    verify_program(&expanded, &named, &entries)
+        .map_err(|m| err_at(sig.span(), format!("internal error: {m}")))?;
+    // The claim's side as written may be cheaper than any expansion (𝐭 = 2 (𝐪 × 𝐯) forms). It
+    // computes the verified left side itself, which equals the form's entries where the form's
+    // hypotheses hold; it is used only if it is cheaper and re-checks exactly.
+    let as_written = match (form, lhs_node) {
+        (Form::Homogeneous | Form::Unit, Some(id)) => {
+            crate::codegen::structural::translate(&r.prog, id, &named)
+                .filter(|s| verify_program(s, &named, &value).is_ok())
+        }
+        _ => None,
+    };
+    let (slp, written) = match as_written {
+        Some(s) if s.op_count().total() < expanded.op_count().total() => (s, true),
+        _ => (expanded, false),
+    };
     let ops = slp.op_count();
 
     // Tokens.
@@ -614,6 +630,7 @@ pub fn generate(
         output: &output,
         shape: entries.shape,
         ops,
+        written,
     });
     let track = track.map(track_file);
     let (attrs, vis) = (&func.attrs, &func.vis);
@@ -805,6 +822,8 @@ struct DocFacts<'a> {
     output: &'a Output,
     shape: Shape,
     ops: OpCount,
+    /// The program follows the claim's left side as written rather than its expansion.
+    written: bool,
 }
 
 /// The generated doc comment: what it computes, from what it was verified, its conventions.
@@ -815,6 +834,13 @@ fn doc_lines(f: &DocFacts) -> Vec<String> {
     }
     let what = match f.form {
         Form::Homogeneous => format!("`{}` of ({}) as verified, for any input", f.lhs, f.label),
+        Form::Unit if f.written => format!(
+            "`{}` of ({}) as written: equal to its verified right side where {} hold{}",
+            f.lhs,
+            f.label,
+            paren_labels(f.hypotheses),
+            if f.hypotheses.len() == 1 { "s" } else { "" }
+        ),
         Form::Unit => format!(
             "`{}` of ({}) reduced modulo {}: equal to it only where {} hold{}",
             f.lhs,
@@ -858,7 +884,8 @@ fn doc_lines(f: &DocFacts) -> Vec<String> {
         _ => format!("{}", f.shape),
     };
     d.push(format!(" Output: {layout}."));
-    d.push(format!(" Cost: {}.", f.ops));
+    let how = if f.written { "evaluated as written in the claim" } else { "expanded and optimised" };
+    d.push(format!(" Cost: {} ({how}).", f.ops));
     d
 }
 

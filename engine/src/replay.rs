@@ -76,6 +76,8 @@ pub struct Link {
     pub side_conditions: Vec<String>,
     /// The values compared (first reading): what the docs show as the expanded entries.
     pub values: Option<(Rc<Value>, Rc<Value>)>,
+    /// The typed nodes of the two sides (first reading), for code generation as written.
+    pub nodes: Option<(Id, Id)>,
 }
 
 /// An unbracketed chain `a × b × c` and its readings.
@@ -867,6 +869,7 @@ impl<'s> Replayer<'s> {
         let total = total.unwrap_or(1);
         let mut readings = Vec::new();
         let mut first_values = None;
+        let mut first_nodes = None;
         let mut side_conditions: Vec<String> = Vec::new();
         for r in 0..total {
             // Mixed-radix digits of r: the grouping of each chain.
@@ -923,6 +926,7 @@ impl<'s> Replayer<'s> {
             readings.push((reading_text(self.source, lhs, rhs, &picks), verdict));
             if first_values.is_none() {
                 first_values = Some((lv, rv));
+                first_nodes = Some((l_id, r_id));
             }
         }
         let chains = self.chain_reports(lhs, rhs);
@@ -963,6 +967,7 @@ impl<'s> Replayer<'s> {
             readings,
             side_conditions,
             values: first_values,
+            nodes: first_nodes,
         })
     }
 

@@ -172,10 +172,8 @@ impl Monomial {
     /// The product, or `None` if some exponent would exceed 255.
     #[inline]
     pub fn checked_mul(&self, other: &Monomial) -> Option<Monomial> {
-        if let (
-            Repr::Inline { len: la, degree: da, buf: a },
-            Repr::Inline { len: lb, degree: db, buf: b },
-        ) = (&self.0, &other.0)
+        if let (Repr::Inline { len: la, degree: da, buf: a }, Repr::Inline { len: lb, degree: db, buf: b }) =
+            (&self.0, &other.0)
         {
             // Whole-buffer arithmetic (the padding is zeros), which the compiler vectorises.
             let mut buf = [0u8; INLINE];
@@ -314,10 +312,8 @@ fn overflow_panic() -> ! {
 impl Ord for Monomial {
     #[inline]
     fn cmp(&self, other: &Monomial) -> Ordering {
-        if let (
-            Repr::Inline { len: la, degree: da, buf: a },
-            Repr::Inline { len: lb, degree: db, buf: b },
-        ) = (&self.0, &other.0)
+        if let (Repr::Inline { len: la, degree: da, buf: a }, Repr::Inline { len: lb, degree: db, buf: b }) =
+            (&self.0, &other.0)
         {
             // Both are zero-padded, so compare from the longer length down.
             return da.cmp(db).then_with(|| {

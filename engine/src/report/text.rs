@@ -19,7 +19,14 @@ pub fn render(r: &Replay, diagnostics: bool) -> String {
     let _ = writeln!(out, "versor verify {}", r.file_name);
     let _ = writeln!(out);
     // Column widths: labels and verdicts as wide as the widest (at least the annex's).
-    let lw = r.items.iter().filter_map(|i| i.label.as_ref()).map(|l| l.chars().count() + 2).max().unwrap_or(0).max(8);
+    let lw = r
+        .items
+        .iter()
+        .filter_map(|i| i.label.as_ref())
+        .map(|l| l.chars().count() + 2)
+        .max()
+        .unwrap_or(0)
+        .max(8);
     let sw = r
         .items
         .iter()
@@ -69,8 +76,14 @@ pub fn render(r: &Replay, diagnostics: bool) -> String {
             for l in &item.links {
                 if item.links.len() > 1 {
                     let lt = format!("{} = {}", squash(r.text(l.lhs_span)), squash(r.text(l.rhs_span)));
-                    let _ =
-                        writeln!(out, "{:<lw$}   {:<w$} {}", "", verdict_word(&l.verdict), truncate(&lt, 70), w = sw - 2);
+                    let _ = writeln!(
+                        out,
+                        "{:<lw$}   {:<w$} {}",
+                        "",
+                        verdict_word(&l.verdict),
+                        truncate(&lt, 70),
+                        w = sw - 2
+                    );
                 }
                 for line in failure_lines(r, &l.verdict, PolyStyle::Unicode) {
                     let _ = writeln!(out, "{:<lw$}     {}", "", line);

@@ -4,5 +4,5 @@ pub mod ast;
 mod lexer;
 mod parser;
 
-pub use parser::parse;
 pub(crate) use parser::SPACE_NOTE;
+pub use parser::parse;
