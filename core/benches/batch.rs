@@ -86,35 +86,48 @@ impl Scalar for f64 {
 #[derive(Clone, Copy)]
 struct Aligned([f64; 8]);
 
-/// A zeroed, 64-byte aligned buffer of `len` scalars (`f32` or `f64` only: see `Scalar`).
+/// A zeroed buffer of `len` scalars (`f32` or `f64` only: see `Scalar`) starting `skew` cache
+/// lines past a 64-byte boundary.
+///
+/// The skew matters for SoA: large allocations come from `mmap`, so every one of the thirteen
+/// arrays would start at the same offset modulo 4 KiB. Their `i`-th elements then share an L1 set
+/// (13 lines for 8 ways) and every store 4K-aliases the next loads; giving array `k` a skew of
+/// `3 k` lines spreads them over distinct sets (see `SKEW`).
 struct AlignedBuf<T> {
     lines: Vec<Aligned>,
+    skew: usize,
     len: usize,
     _t: PhantomData<T>,
 }
 
 impl<T: Scalar> AlignedBuf<T> {
-    fn new(len: usize) -> Self {
+    fn new(len: usize, skew: usize) -> Self {
         let per_line = 64 / size_of::<T>();
-        Self { lines: vec![Aligned([0.0; 8]); len.div_ceil(per_line)], len, _t: PhantomData }
+        let lines = vec![Aligned([0.0; 8]); len.div_ceil(per_line) + skew];
+        Self { lines, skew, len, _t: PhantomData }
     }
-    fn from_fn(len: usize, mut f: impl FnMut(usize) -> T) -> Self {
-        let mut b = Self::new(len);
+    fn from_fn(len: usize, skew: usize, mut f: impl FnMut(usize) -> T) -> Self {
+        let mut b = Self::new(len, skew);
         for (i, v) in b.as_mut_slice().iter_mut().enumerate() {
             *v = f(i);
         }
         b
     }
     fn as_slice(&self) -> &[T] {
+        let lines = &self.lines[self.skew..];
         // SAFETY: `T` is `f32` or `f64` (the only `Scalar`s): every bit pattern is valid, its
         // alignment divides 64, and `lines` holds at least `len * size_of::<T>()` bytes.
-        unsafe { std::slice::from_raw_parts(self.lines.as_ptr().cast::<T>(), self.len) }
+        unsafe { std::slice::from_raw_parts(lines.as_ptr().cast::<T>(), self.len) }
     }
     fn as_mut_slice(&mut self) -> &mut [T] {
+        let lines = &mut self.lines[self.skew..];
         // SAFETY: as in `as_slice`, and `&mut self` makes the borrow unique.
-        unsafe { std::slice::from_raw_parts_mut(self.lines.as_mut_ptr().cast::<T>(), self.len) }
+        unsafe { std::slice::from_raw_parts_mut(lines.as_mut_ptr().cast::<T>(), self.len) }
     }
 }
+
+/// The skew, in cache lines, of SoA array `k` (0..13): `SKEW * k`.
+const SKEW: usize = 3;
 
 // ---------------------------------------------------------------------------------------------
 // Data, allocated once per group
@@ -164,8 +177,8 @@ impl<T: Scalar> Data<T> {
     fn new(n: usize) -> Self {
         let q = unit_quats::<T>(n, 0x9e37_79b9_7f4a_7c15);
         Data {
-            soa_in: std::array::from_fn(|c| AlignedBuf::from_fn(n, |i| q[i][c])),
-            soa_out: std::array::from_fn(|_| AlignedBuf::new(n)),
+            soa_in: std::array::from_fn(|c| AlignedBuf::from_fn(n, SKEW * c, |i| q[i][c])),
+            soa_out: std::array::from_fn(|k| AlignedBuf::new(n, SKEW * (4 + k))),
             na_in: q
                 .iter()
                 .map(|&[w, x, y, z]| UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z)))
@@ -213,37 +226,50 @@ fn plain_soa<T: Scalar>(q: [&[T]; 4], out: [&mut [T]; 9]) {
     }
 }
 
-/// Asserts what the streaming loops rely on: equal lengths, a whole number of vectors, and
-/// 16-byte aligned starts (the `AlignedBuf`s are 64-byte aligned).
+/// Asserts what the streaming loops rely on: equal lengths, whole cache lines, and 64-byte
+/// aligned starts (the `AlignedBuf`s are skewed by whole lines).
 #[cfg(target_arch = "x86_64")]
-fn check_stream<T>(q: &[&[T]; 4], out: &[&mut [T]; 9], lanes: usize) -> usize {
+fn check_stream<T>(q: &[&[T]; 4], out: &[&mut [T]; 9]) -> usize {
     let n = q[0].len();
-    assert!(n % lanes == 0);
-    assert!(q.iter().all(|s| s.len() == n && s.as_ptr().addr() % 16 == 0));
-    assert!(out.iter().all(|s| s.len() == n && s.as_ptr().addr() % 16 == 0));
+    assert!(n % (64 / size_of::<T>()) == 0);
+    assert!(q.iter().all(|s| s.len() == n && s.as_ptr().addr() % 64 == 0));
+    assert!(out.iter().all(|s| s.len() == n && s.as_ptr().addr() % 64 == 0));
     n
 }
 
+// The streaming loops write whole cache lines: each iteration covers one line of every array
+// and issues the four 16-byte non-temporal stores of a line back to back, so each write-combining
+// buffer fills and leaves at once. Interleaving the nine arrays store by store (16 bytes to each
+// in turn) measured 20–25× slower on this machine, in and out of cache: the partial lines are
+// flushed early.
+
 #[cfg(target_arch = "x86_64")]
 fn stream_soa_f32(q: [&[f32]; 4], out: [&mut [f32]; 9]) {
-    use std::arch::x86_64::{_mm_add_ps, _mm_load_ps, _mm_sfence, _mm_stream_ps};
-    let n = check_stream(&q, &out, 4);
+    use std::arch::x86_64::{__m128, _mm_add_ps, _mm_load_ps, _mm_sfence, _mm_stream_ps};
+    let n = check_stream(&q, &out);
     let [w, x, y, z] = q.map(<[f32]>::as_ptr);
     let m = out.map(<[f32]>::as_mut_ptr);
-    for i in (0..n).step_by(4) {
-        // SAFETY: `i + 4 <= n` and every slice has length `n` and a 16-byte aligned start.
+    for i in (0..n).step_by(16) {
+        // SAFETY: `i + 16 <= n`, every slice has length `n` and a 64-byte aligned start.
         unsafe {
-            let (w, x, y, z) =
-                (_mm_load_ps(w.add(i)), _mm_load_ps(x.add(i)), _mm_load_ps(y.add(i)), _mm_load_ps(z.add(i)));
-            _mm_stream_ps(m[0].add(i), w);
-            _mm_stream_ps(m[1].add(i), x);
-            _mm_stream_ps(m[2].add(i), y);
-            _mm_stream_ps(m[3].add(i), z);
-            _mm_stream_ps(m[4].add(i), _mm_add_ps(w, x));
-            _mm_stream_ps(m[5].add(i), _mm_add_ps(x, y));
-            _mm_stream_ps(m[6].add(i), _mm_add_ps(y, z));
-            _mm_stream_ps(m[7].add(i), _mm_add_ps(z, w));
-            _mm_stream_ps(m[8].add(i), _mm_add_ps(w, y));
+            let add =
+                |a: [__m128; 4], b: [__m128; 4]| std::array::from_fn::<_, 4, _>(|l| _mm_add_ps(a[l], b[l]));
+            let line = |p: *const f32| [0, 4, 8, 12].map(|o| _mm_load_ps(p.add(i + o)));
+            let store = |p: *mut f32, v: [__m128; 4]| {
+                for (o, v) in v.into_iter().enumerate() {
+                    _mm_stream_ps(p.add(i + 4 * o), v);
+                }
+            };
+            let (w, x, y, z) = (line(w), line(x), line(y), line(z));
+            store(m[0], w);
+            store(m[1], x);
+            store(m[2], y);
+            store(m[3], z);
+            store(m[4], add(w, x));
+            store(m[5], add(x, y));
+            store(m[6], add(y, z));
+            store(m[7], add(z, w));
+            store(m[8], add(w, y));
         }
     }
     // SAFETY: `sse` is part of the x86_64 baseline.
@@ -252,27 +278,34 @@ fn stream_soa_f32(q: [&[f32]; 4], out: [&mut [f32]; 9]) {
 
 #[cfg(target_arch = "x86_64")]
 fn stream_soa_f64(q: [&[f64]; 4], out: [&mut [f64]; 9]) {
-    use std::arch::x86_64::{_mm_add_pd, _mm_load_pd, _mm_sfence, _mm_stream_pd};
-    let n = check_stream(&q, &out, 2);
+    use std::arch::x86_64::{__m128d, _mm_add_pd, _mm_load_pd, _mm_sfence, _mm_stream_pd};
+    let n = check_stream(&q, &out);
     let [w, x, y, z] = q.map(<[f64]>::as_ptr);
     let m = out.map(<[f64]>::as_mut_ptr);
-    for i in (0..n).step_by(2) {
-        // SAFETY: `i + 2 <= n` and every slice has length `n` and a 16-byte aligned start.
+    for i in (0..n).step_by(8) {
+        // SAFETY: `i + 8 <= n`, every slice has length `n` and a 64-byte aligned start.
         unsafe {
-            let (w, x, y, z) =
-                (_mm_load_pd(w.add(i)), _mm_load_pd(x.add(i)), _mm_load_pd(y.add(i)), _mm_load_pd(z.add(i)));
-            _mm_stream_pd(m[0].add(i), w);
-            _mm_stream_pd(m[1].add(i), x);
-            _mm_stream_pd(m[2].add(i), y);
-            _mm_stream_pd(m[3].add(i), z);
-            _mm_stream_pd(m[4].add(i), _mm_add_pd(w, x));
-            _mm_stream_pd(m[5].add(i), _mm_add_pd(x, y));
-            _mm_stream_pd(m[6].add(i), _mm_add_pd(y, z));
-            _mm_stream_pd(m[7].add(i), _mm_add_pd(z, w));
-            _mm_stream_pd(m[8].add(i), _mm_add_pd(w, y));
+            let add =
+                |a: [__m128d; 4], b: [__m128d; 4]| std::array::from_fn::<_, 4, _>(|l| _mm_add_pd(a[l], b[l]));
+            let line = |p: *const f64| [0, 2, 4, 6].map(|o| _mm_load_pd(p.add(i + o)));
+            let store = |p: *mut f64, v: [__m128d; 4]| {
+                for (o, v) in v.into_iter().enumerate() {
+                    _mm_stream_pd(p.add(i + 2 * o), v);
+                }
+            };
+            let (w, x, y, z) = (line(w), line(x), line(y), line(z));
+            store(m[0], w);
+            store(m[1], x);
+            store(m[2], y);
+            store(m[3], z);
+            store(m[4], add(w, x));
+            store(m[5], add(x, y));
+            store(m[6], add(y, z));
+            store(m[7], add(z, w));
+            store(m[8], add(w, y));
         }
     }
-    // SAFETY: `sse` is part of the x86_64 baseline.
+    // SAFETY: `sse2` is part of the x86_64 baseline.
     unsafe { _mm_sfence() };
 }
 

@@ -1,5 +1,5 @@
 //! Batch conversion: many quaternions to many rotation matrices with the generated
-//! [`kernels`](crate::kernels), in the two memory layouts batches come in.
+//! [`kernels`], in the two memory layouts batches come in.
 //!
 //! This module holds:
 //! - **array-of-structs** (AoS) loops over `&[[T; 4]]` into `&mut [[[T; 3]; 3]]` (rows):
@@ -18,13 +18,21 @@
 //! ## Performance
 //!
 //! Prefer SoA when the data can live that way: its loop is a plain map of four input streams to
-//! nine output streams, which LLVM vectorises to full-width SIMD (8 × f32 with AVX, 4 × f32 with
-//! SSE2) with no shuffles. The AoS loop has to gather and scatter the interleaved components, so
-//! it vectorises poorly and runs at roughly the speed of a scalar loop. Out of cache both are
-//! limited by memory bandwidth (16 bytes read and 36 written per f32 element).
+//! nine output streams, which LLVM vectorises to full SIMD width with no shuffles (4 × f32 or
+//! 2 × f64 on the x86_64 baseline, wider with `-C target-cpu`). The AoS loop has to gather and
+//! scatter interleaved components: LLVM vectorises it with shuffles in f32 and only within one
+//! element in f64, at about half the SoA speed in cache. Out of cache both are bound by memory
+//! bandwidth (16 bytes read and 36 written per f32 element). `benches/batch.rs` measures all of
+//! this against nalgebra, glam and plain-copy floors.
+//!
+//! Place the thirteen SoA arrays at different offsets modulo 4 KiB. Separate large allocations
+//! all start at the same offset (the allocator takes them from `mmap`), so element `i` of every
+//! array falls into one L1 set — thirteen lines for eight ways — and every store 4K-aliases the
+//! next loads: on the benchmark machine that made the SoA loop 2× slower in cache and 3.5× slower
+//! out of cache. Skewing array `k` by `3 k` cache lines removes the penalty.
 //!
 //! The loops carry no bounds checks: every slice is re-sliced to the common length `n` before the
-//! loop, so the optimiser can prove each index in range.
+//! loop, so the optimiser proves each index in range.
 
 use core::fmt;
 
@@ -83,6 +91,13 @@ fn check(expected: usize, found: usize) -> Result<(), LengthMismatch> {
 }
 
 /// The AoS loop shared by every kernel: a zip, so there is no index to check.
+///
+/// Explicit chunks of 2, 4 and 8 elements (`chunks_exact`, per-element or array-mapped bodies)
+/// measured within noise of this plain zip (f64 at most ~7% faster, f32 no better), so it stays.
+/// In f64 LLVM packs the arithmetic within one element instead of vectorising across elements;
+/// the same loop over glam's shape of the formula (`1 − (yy + zz)`, where the unit kernel has
+/// `(1 − yy) − zz` with `1 − yy` shared by two entries) is vectorised two elements at a time and
+/// runs about 30% faster. That is a property of the generated kernel, not of this loop.
 #[inline(always)]
 fn aos<T: Copy>(
     q: &[[T; 4]],
@@ -96,13 +111,7 @@ fn aos<T: Copy>(
     Ok(())
 }
 
-/// The SoA loop shared by every kernel.
-///
-/// Loop shape: the thirteen slices are re-sliced to `n` and indexed by `i in 0..n`, so every
-/// bounds check folds away and the body is a straight map LLVM vectorises at full width. Explicit
-/// chunks of 8 and 16 elements (`chunks_exact` on all thirteen slices, an inner fixed-length loop
-/// and a scalar remainder) measured no faster in cache and the same out of cache (see
-/// `benches/batch.rs`), so the simple loop stays.
+/// The SoA loop shared by every kernel: checks every length, then runs [`soa_loop`].
 #[inline(always)]
 fn soa<T: Copy>(
     q: QuatSoa<'_, T>,
@@ -116,8 +125,41 @@ fn soa<T: Copy>(
     for m in &out.m {
         check(n, m.len())?;
     }
-    let (w, x, y, z) = (&q.w[..n], &q.x[..n], &q.y[..n], &q.z[..n]);
     let [m0, m1, m2, m3, m4, m5, m6, m7, m8] = out.m;
+    soa_loop(n, [q.w, q.x, q.y, q.z], kernel, m0, m1, m2, m3, m4, m5, m6, m7, m8);
+    Ok(())
+}
+
+/// The SoA loop proper.
+///
+/// The nine outputs are separate `&mut` parameters on purpose: a reference passed as a parameter
+/// carries LLVM's `noalias`, one inside an array or struct does not. Passed as `[&mut [T]; 9]`,
+/// the loop needed a runtime overlap test of every output against every other slice before it
+/// vectorised; passed like this, it needs none.
+///
+/// Loop shape: every slice is re-sliced to `n` and indexed by `i in 0..n`, so the bounds checks
+/// fold away and the body is a straight map LLVM vectorises at full width. Two alternatives
+/// measured worse (f32, N = 1,024): explicit chunks of 8 or 16 elements written straight to the
+/// outputs (`split_first_chunk`) ran at 1.0 ns/element against this loop's 0.8; blocks of 16
+/// computed into a stack buffer and then copied out array by array ran at 2.1 ns/element, though
+/// they are insensitive to where the arrays sit (see the module's performance notes).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn soa_loop<T: Copy>(
+    n: usize,
+    q: [&[T]; 4],
+    kernel: impl Fn([T; 4]) -> [[T; 3]; 3],
+    m0: &mut [T],
+    m1: &mut [T],
+    m2: &mut [T],
+    m3: &mut [T],
+    m4: &mut [T],
+    m5: &mut [T],
+    m6: &mut [T],
+    m7: &mut [T],
+    m8: &mut [T],
+) {
+    let (w, x, y, z) = (&q[0][..n], &q[1][..n], &q[2][..n], &q[3][..n]);
     let (m0, m1, m2) = (&mut m0[..n], &mut m1[..n], &mut m2[..n]);
     let (m3, m4, m5) = (&mut m3[..n], &mut m4[..n], &mut m5[..n]);
     let (m6, m7, m8) = (&mut m6[..n], &mut m7[..n], &mut m8[..n]);
@@ -133,7 +175,6 @@ fn soa<T: Copy>(
         m7[i] = a7;
         m8[i] = a8;
     }
-    Ok(())
 }
 
 /// [`kernels::rotation_unit`] over a batch: `out[e]` is the rotation matrix (rows) of the unit

@@ -78,6 +78,31 @@ fn basis_of(gens: &[Poly]) -> Option<GroebnerBasis> {
     GroebnerBasis::new(gens, &mut Budget::new(20_000)).ok()
 }
 
+/// Sparse monomials in up to `vars` variables: each exponent is 0 two times in three, so wide
+/// vectors of low degree (the shapes the packed products are tuned for) are common.
+fn sparse_monomial(vars: usize, max_exp: u8) -> impl Strategy<Value = Monomial> {
+    prop::collection::vec(prop_oneof![2 => Just(0u8), 1 => 0..=max_exp], 0..=vars)
+        .prop_map(|e| Monomial::from_exps(&e))
+}
+
+/// Polynomials for products across every multiplication path: few or many variables (on both
+/// sides of the 24 stored inline, of 16 and 32 packed fields) and degrees that need from 1 to 8
+/// bits per packed field.
+fn wide_poly_pair() -> impl Strategy<Value = (Poly, Poly)> {
+    (prop::sample::select(vec![3usize, 8, 16, 20, 24, 25, 32, 40]), 1u8..=12).prop_flat_map(|(vars, e)| {
+        let p = move || {
+            prop::collection::vec((sparse_monomial(vars, e), small_coeff()), 0..=12)
+                .prop_map(Poly::from_terms)
+        };
+        (p(), p())
+    })
+}
+
+/// The product the schoolbook way: one monomial multiple of `b` per term of `a`, summed.
+fn mul_reference(a: &Poly, b: &Poly) -> Poly {
+    a.terms().iter().fold(Poly::zero(), |acc, (m, c)| &acc + &b.mul_monomial(m, c))
+}
+
 /// Reference grevlex: degree, then the reversed exponent vector compared with smaller winning.
 fn grevlex_reference(a: &Monomial, b: &Monomial) -> std::cmp::Ordering {
     let n = a.exps().len().max(b.exps().len());
@@ -194,6 +219,45 @@ proptest! {
         prop_assert!(a.divides(&l) && b.divides(&l) && g.divides(&a) && g.divides(&b));
         prop_assert_eq!(ac.degree(), a.degree() + c.degree());
         prop_assert_eq!(hash_of(&ac), hash_of(&Monomial::from_exps(ac.exps())));
+    }
+
+    #[test]
+    fn wide_monomials_order_and_arithmetic(a in sparse_monomial(40, 9), b in sparse_monomial(40, 9), c in sparse_monomial(40, 9)) {
+        // Across the inline/heap boundary of the representation: the same laws as above.
+        prop_assert_eq!(a.cmp(&b), grevlex_reference(&a, &b));
+        prop_assert_eq!(a.cmp(&b) == std::cmp::Ordering::Equal, a == b);
+        let (ac, bc) = (a.mul(&c), b.mul(&c));
+        prop_assert_eq!(a.cmp(&b), ac.cmp(&bc));
+        prop_assert_eq!(ac.div(&c), Some(a.clone()));
+        prop_assert_eq!(ac.div(&a), Some(c.clone()));
+        prop_assert_eq!(a.divides(&b), b.div(&a).is_some());
+        let sums: Vec<u8> = (0..40).map(|i| a.exp(Var(i)) + c.exp(Var(i))).collect();
+        prop_assert_eq!(&ac, &Monomial::from_exps(&sums));
+        prop_assert_eq!(ac.degree(), a.degree() + c.degree());
+        let (l, g) = (a.lcm(&b), a.gcd(&b));
+        prop_assert_eq!(l.mul(&g), a.mul(&b));
+        prop_assert_eq!(g.is_one(), a.is_coprime(&b));
+        prop_assert_eq!(hash_of(&ac), hash_of(&Monomial::from_exps(ac.exps())));
+        prop_assert!(ac.exps().last() != Some(&0));
+        let mut padded = a.exps().to_vec();
+        padded.extend([0, 0, 0]);
+        let same = Monomial::from_exps(&padded);
+        prop_assert_eq!(hash_of(&same), hash_of(&a));
+        prop_assert_eq!(same, a.clone());
+    }
+
+    #[test]
+    fn products_agree_on_every_path((a, b) in wide_poly_pair()) {
+        // Packed in u64 or u128 keys at any field width, or not packed at all: the product is
+        // the schoolbook one.
+        let want = mul_reference(&a, &b);
+        let got = &a * &b;
+        prop_assert!(got.is_canonical());
+        prop_assert_eq!(&got, &want);
+        prop_assert_eq!(&b * &a, want);
+        let sq = &a * &a;
+        prop_assert!(sq.is_canonical());
+        prop_assert_eq!(sq, mul_reference(&a, &a));
     }
 
     #[test]

@@ -164,7 +164,9 @@ fn run(command: Command) -> Result<ExitCode, String> {
                 None => {
                     let mut all = Vec::new();
                     for (source, base) in versor::docgen::kernel_sources() {
-                        all.extend(versor_engine::kernel::kernels_in(source, base).map_err(|e| e.to_string())?);
+                        all.extend(
+                            versor_engine::kernel::kernels_in(source, base).map_err(|e| e.to_string())?,
+                        );
                     }
                     all
                 }

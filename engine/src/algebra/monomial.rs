@@ -21,6 +21,20 @@ pub(crate) const INLINE: usize = 24;
 #[repr(align(8))]
 struct Buf([u8; INLINE]);
 
+impl Buf {
+    /// The buffer as three little-endian words (byte `i` of the buffer is byte `i % 8` of word
+    /// `i / 8`).
+    #[inline(always)]
+    fn words(&self) -> [u64; 3] {
+        let w = |k: usize| {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(&self.0[8 * k..8 * k + 8]);
+            u64::from_le_bytes(b)
+        };
+        [w(0), w(1), w(2)]
+    }
+}
+
 /// The representation, canonical so that the derived `Eq`/`Hash` are structural: a vector of
 /// length ≤ [`INLINE`] is always `Inline`, with zeros past `len` (so inline arithmetic can work
 /// on the whole buffer), and only longer ones go to the heap. The exponent vector never ends in
@@ -178,9 +192,9 @@ impl Monomial {
             // Whole-buffer arithmetic (the padding is zeros), which the compiler vectorises.
             let mut buf = [0u8; INLINE];
             let mut overflow = false;
-            for i in 0..INLINE {
-                let (s, o) = a.0[i].overflowing_add(b.0[i]);
-                buf[i] = s;
+            for ((out, &x), &y) in buf.iter_mut().zip(&a.0).zip(&b.0) {
+                let (s, o) = x.overflowing_add(y);
+                *out = s;
                 overflow |= o;
             }
             // No trailing zeros can appear: the longer vector's last entry only grows.
@@ -232,8 +246,8 @@ impl Monomial {
         let degree = self.degree() - other.degree();
         if let (Repr::Inline { buf: a, .. }, Repr::Inline { buf: b, .. }) = (&self.0, &other.0) {
             let mut buf = [0u8; INLINE];
-            for i in 0..INLINE {
-                buf[i] = a.0[i] - b.0[i];
+            for ((out, &x), &y) in buf.iter_mut().zip(&a.0).zip(&b.0) {
+                *out = x - y;
             }
             let len = trim(&buf).len();
             return Some(Monomial::inline(buf, len, degree));
@@ -312,44 +326,48 @@ fn overflow_panic() -> ! {
 impl Ord for Monomial {
     #[inline]
     fn cmp(&self, other: &Monomial) -> Ordering {
-        if let (Repr::Inline { len: la, degree: da, buf: a }, Repr::Inline { len: lb, degree: db, buf: b }) =
+        if let (Repr::Inline { degree: da, buf: a, .. }, Repr::Inline { degree: db, buf: b, .. }) =
             (&self.0, &other.0)
         {
-            // Both are zero-padded, so compare from the longer length down.
+            // Both are zero-padded. Read as little-endian words, the last differing exponent is
+            // the most significant differing byte, so comparing words from the last one down
+            // finds it; the smaller exponent there wins.
             return da.cmp(db).then_with(|| {
-                for i in (0..usize::from(*la.max(lb))).rev() {
-                    if a.0[i] != b.0[i] {
-                        return b.0[i].cmp(&a.0[i]);
-                    }
-                }
-                Ordering::Equal
+                let (a, b) = (a.words(), b.words());
+                b[2].cmp(&a[2]).then(b[1].cmp(&a[1])).then(b[0].cmp(&a[0]))
             });
         }
-        self.degree().cmp(&other.degree()).then_with(|| {
-            let (a, b) = (self.exps(), other.exps());
-            // Past the shorter vector the shorter one has zeros, which is the smaller exponent.
-            let n = a.len().min(b.len());
-            match a.len().cmp(&b.len()) {
-                Ordering::Less => {
-                    if b[n..].iter().any(|&e| e != 0) {
-                        return Ordering::Greater;
-                    }
-                }
-                Ordering::Greater => {
-                    if a[n..].iter().any(|&e| e != 0) {
-                        return Ordering::Less;
-                    }
-                }
-                Ordering::Equal => {}
-            }
-            for i in (0..n).rev() {
-                if a[i] != b[i] {
-                    return b[i].cmp(&a[i]);
-                }
-            }
-            Ordering::Equal
-        })
+        cmp_slices(self, other)
     }
+}
+
+/// [`Monomial::cmp`] when either vector is on the heap.
+#[inline(never)]
+fn cmp_slices(x: &Monomial, y: &Monomial) -> Ordering {
+    x.degree().cmp(&y.degree()).then_with(|| {
+        let (a, b) = (x.exps(), y.exps());
+        // Past the shorter vector the shorter one has zeros, which is the smaller exponent.
+        let n = a.len().min(b.len());
+        match a.len().cmp(&b.len()) {
+            Ordering::Less => {
+                if b[n..].iter().any(|&e| e != 0) {
+                    return Ordering::Greater;
+                }
+            }
+            Ordering::Greater => {
+                if a[n..].iter().any(|&e| e != 0) {
+                    return Ordering::Less;
+                }
+            }
+            Ordering::Equal => {}
+        }
+        for i in (0..n).rev() {
+            if a[i] != b[i] {
+                return b[i].cmp(&a[i]);
+            }
+        }
+        Ordering::Equal
+    })
 }
 
 impl PartialOrd for Monomial {

@@ -150,6 +150,8 @@ pub(crate) fn merge_into(
 pub(crate) struct Packing {
     nvars: u32,
     bits: u32,
+    /// Masks of the fields [`Packing::spread`] moves at each of its three steps.
+    spread: [u64; 3],
 }
 
 impl Packing {
@@ -161,7 +163,20 @@ impl Packing {
         }
         let bits = (u32::BITS - max_degree.leading_zeros()).max(1);
         let nvars = u32::try_from(nvars).ok()?;
-        (nvars.checked_mul(bits)? <= 128).then_some(Packing { nvars, bits })
+        if nvars.checked_mul(bits)? > 128 {
+            return None;
+        }
+        // Step s moves, within each group of 2^(3-s) fields starting at a multiple of
+        // 2^(3-s) bytes, the upper half of the group's fields.
+        let run = |fields: u32| (1u64 << (fields * bits)) - 1;
+        let mut spread = [0u64; 3];
+        for (s, mask) in spread.iter_mut().enumerate() {
+            let half = 4 >> s; // fields in half a group
+            for base in (0..64).step_by(16 * half as usize) {
+                *mask |= run(half) << (base + half * bits);
+            }
+        }
+        Some(Packing { nvars, bits, spread })
     }
 
     /// The packing for `a · b` (`None`: too wide, or a degree above 255).
@@ -188,31 +203,55 @@ impl Packing {
         key
     }
 
+    /// Moves eight `bits`-wide fields (the low `8·bits` bits of `x`) to the eight bytes of the
+    /// result, in three steps: the upper four fields move up by `4·(8 − bits)`, then the upper
+    /// two of each four by `2·(8 − bits)`, then the upper one of each two by `8 − bits`.
+    #[inline(always)]
+    fn spread(self, mut x: u64) -> u64 {
+        let gap = 8 - self.bits;
+        for (s, &mask) in self.spread.iter().enumerate() {
+            x = (x & !mask) | ((x & mask) << ((4 >> s) * gap));
+        }
+        x
+    }
+
     /// The monomial whose key is `key`.
-    #[inline]
-    pub(crate) fn unpack(self, key: u128) -> Monomial {
+    #[inline(always)]
+    fn unpack<K: Key>(self, key: K) -> Monomial {
         let (n, bits) = (self.nvars as usize, self.bits);
         if n == 0 {
             return Monomial::one();
         }
-        let field = (1u128 << bits) - 1;
-        let degree = ((key >> ((self.nvars - 1) * bits)) & field) as u32;
+        let field = (1u64 << bits) - 1;
+        let degree = ((key >> ((self.nvars - 1) * bits)).low_u64() & field) as u32;
         // Field k of `key << bits` is the partial sum below k, never above field k of `key`: no
-        // borrows, and the difference holds the exponents themselves. (The top field shifted
-        // out is masked off.)
-        let below = if self.width() == 128 { key << bits } else { (key << bits) & ((1 << self.width()) - 1) };
-        let mut d = key - below;
-        let mut buf = [0u8; 128];
-        for e in &mut buf[..n] {
-            *e = (d & field) as u8;
-            d >>= bits;
+        // borrows, and the difference holds the exponents themselves. (The top field shifted up
+        // is dropped by shifting it off the top.)
+        let spare = K::BITS - self.width();
+        let d = key - (((key << bits) << spare) >> spare);
+        let chunk = 8 * bits; // eight fields
+        let low = if chunk == 64 { u64::MAX } else { (1 << chunk) - 1 };
+        if n <= INLINE {
+            // Eight exponents at a time, spread into the bytes of a word: the monomial is then
+            // written with word stores.
+            let mut words = [0u64; 3];
+            for (c, w) in words.iter_mut().enumerate().take(n.div_ceil(8)) {
+                *w = self.spread((d >> (c as u32 * chunk)).low_u64() & low);
+            }
+            return Monomial::from_words(words, degree);
         }
-        Monomial::from_exps_and_degree(&buf[..n], degree)
+        let mut exps = [0u8; 128];
+        let mut d = d;
+        for e in &mut exps[..n] {
+            *e = (d.low_u64() & field) as u8;
+            d = d >> bits;
+        }
+        Monomial::from_exps_and_degree(&exps[..n], degree)
     }
 }
 
 /// The integer types keys are held in: the narrowest that fits is the fastest.
-trait Key:
+pub(crate) trait Key:
     Copy
     + Ord
     + std::ops::Add<Output = Self>
@@ -222,9 +261,7 @@ trait Key:
 {
     const BITS: u32;
     fn from_wide(k: u128) -> Self;
-    fn to_wide(self) -> u128;
-    /// The low 8 bits.
-    fn low_byte(self) -> u8;
+    fn low_u64(self) -> u64;
 }
 
 impl Key for u64 {
@@ -235,12 +272,8 @@ impl Key for u64 {
         k as u64
     }
     #[inline]
-    fn to_wide(self) -> u128 {
-        u128::from(self)
-    }
-    #[inline]
-    fn low_byte(self) -> u8 {
-        self as u8
+    fn low_u64(self) -> u64 {
+        self
     }
 }
 
@@ -251,43 +284,8 @@ impl Key for u128 {
         k
     }
     #[inline]
-    fn to_wide(self) -> u128 {
-        self
-    }
-    #[inline]
-    fn low_byte(self) -> u8 {
-        self as u8
-    }
-}
-
-impl Packing {
-    /// [`Packing::unpack`] on a key of type `K`, for the inner loop of [`mul_packed`].
-    #[inline(always)]
-    fn unpack_key<K: Key>(self, key: K) -> Monomial {
-        let (n, bits) = (self.nvars as usize, self.bits);
-        if n == 0 || n > INLINE {
-            return self.unpack(key.to_wide());
-        }
-        let field = 0xff >> (8 - bits); // 1 ≤ bits ≤ 8
-        let top = (self.nvars - 1) * bits;
-        let degree = u32::from((key >> top).low_byte() & field);
-        // As in `unpack`: subtracting the key shifted up one field leaves the exponents. The
-        // top field shifted out must go: shift it off the top instead of masking.
-        let spare = K::BITS - self.width();
-        let mut d = key - (((key << bits) << spare) >> spare);
-        // Gather eight exponents at a time in a register: the monomial is then written with
-        // word stores (byte stores followed by the wide loads that move it stall).
-        let mut words = [0u64; 3];
-        for (w, word) in words.iter_mut().enumerate() {
-            let (lo, hi) = (8 * w, (8 * w + 8).min(n));
-            let mut acc = 0u64;
-            for k in lo..hi {
-                acc |= u64::from(d.low_byte() & field) << (8 * (k - lo));
-                d = d >> bits;
-            }
-            *word = acc;
-        }
-        Monomial::from_words(words, degree)
+    fn low_u64(self) -> u64 {
+        self as u64
     }
 }
 
@@ -336,49 +334,110 @@ fn sift_up<K: Key>(heap: &mut SmallVec<[Head<K>; 16]>, item: Head<K>) {
     heap[pos] = item;
 }
 
-/// `a · b` on keys of type `K` (`packing.width() <= K::BITS`), both with at least one term.
+/// Coefficient arithmetic for [`heap_product`]: exact rationals, or machine integers when
+/// every coefficient is one (the common case, kept in registers).
+trait Coeffs {
+    /// One operand's coefficient.
+    type In: Copy;
+    /// A sum of products.
+    type Acc;
+    fn zero() -> Self::Acc;
+    fn mul(&mut self, a: Self::In, b: Self::In) -> Self::Acc;
+    fn add(&mut self, acc: &mut Self::Acc, x: Self::Acc);
+    fn is_zero(acc: &Self::Acc) -> bool;
+}
+
+struct Exact<'a>(std::marker::PhantomData<&'a Rational>);
+
+impl<'a> Coeffs for Exact<'a> {
+    type In = &'a Rational;
+    type Acc = Rational;
+    #[inline]
+    fn zero() -> Rational {
+        Rational::zero()
+    }
+    #[inline]
+    fn mul(&mut self, a: &Rational, b: &Rational) -> Rational {
+        a * b
+    }
+    #[inline]
+    fn add(&mut self, acc: &mut Rational, x: Rational) {
+        *acc += &x;
+    }
+    #[inline]
+    fn is_zero(acc: &Rational) -> bool {
+        acc.is_zero()
+    }
+}
+
+/// `i64` coefficients with `i128` sums; `overflow` records a sum that did not fit (the
+/// product is then redone exactly).
+struct Machine {
+    overflow: bool,
+}
+
+impl Coeffs for Machine {
+    type In = i64;
+    type Acc = i128;
+    #[inline]
+    fn zero() -> i128 {
+        0
+    }
+    #[inline]
+    fn mul(&mut self, a: i64, b: i64) -> i128 {
+        i128::from(a) * i128::from(b)
+    }
+    #[inline]
+    fn add(&mut self, acc: &mut i128, x: i128) {
+        let (s, o) = acc.overflowing_add(x);
+        *acc = s;
+        self.overflow |= o;
+    }
+    #[inline]
+    fn is_zero(acc: &i128) -> bool {
+        *acc == 0
+    }
+}
+
+/// The product of `Σ ca_i·x^ka_i` and `Σ cb_j·x^kb_j` (keys strictly descending, both
+/// nonempty, `ka` the shorter), as descending keys with their nonzero coefficients.
 ///
 /// The products `a_i·b_j` of row `i` come out in descending order, so a max-heap over the rows
 /// (one entry each: the row's next product) yields all products in order without ever storing
 /// them, and equal monomials arrive together. Row `i + 1` only enters the heap once row `i` has
 /// taken its first step (its head `a_{i+1}·b_0` is below `a_i·b_0`), which keeps the heap as
 /// small as the overlap of the rows.
-fn mul_packed<K: Key>(a: &[Term], b: &[Term], packing: Packing) -> Vec<Term> {
-    debug_assert!(packing.width() <= K::BITS && !a.is_empty() && !b.is_empty());
-    let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
-    let key = |(m, _): &Term| {
-        let k = packing.pack(m);
-        debug_assert_eq!(&packing.unpack(k), m);
-        K::from_wide(k)
-    };
-    let ka: SmallVec<[K; 16]> = a.iter().map(key).collect();
-    let kb: SmallVec<[K; 32]> = b.iter().map(key).collect();
-    // The packed order must be the monomial order: the terms are strictly descending.
-    debug_assert!(ka.windows(2).all(|w| w[0] > w[1]) && kb.windows(2).all(|w| w[0] > w[1]));
+#[inline]
+fn heap_product<K: Key, C: Coeffs>(
+    ka: &[K],
+    kb: &[K],
+    ca: &[C::In],
+    cb: &[C::In],
+    ring: &mut C,
+) -> (Vec<K>, Vec<C::Acc>) {
+    debug_assert!(!ka.is_empty() && !kb.is_empty() && ka.len() <= kb.len());
     // Row i's next product is a_i·b_col[i].
     let mut col: SmallVec<[u32; 16]> = SmallVec::from_elem(0, ka.len());
     let mut heap: SmallVec<[Head<K>; 16]> = SmallVec::new();
     heap.push(Head { key: ka[0] + kb[0], row: 0 });
-    // Keys and coefficients are collected apart and made into terms at the end, in a loop of
-    // its own: measured faster than building each monomial in this one.
-    let cap = a.len().saturating_mul(b.len()).min(1 << 16);
+    let cap = ka.len().saturating_mul(kb.len()).min(1 << 16);
     let mut keys: Vec<K> = Vec::with_capacity(cap);
-    let mut coeffs: Vec<Rational> = Vec::with_capacity(cap);
+    let mut coeffs: Vec<C::Acc> = Vec::with_capacity(cap);
     let mut cur_key = heap[0].key;
-    let mut cur = Rational::zero();
+    let mut cur = C::zero();
     while let Some(&Head { key, row }) = heap.first() {
         let i = row as usize;
         let j = col[i] as usize;
-        let c = &a[i].1 * &b[j].1;
+        let c = ring.mul(ca[i], cb[j]);
         if key == cur_key {
-            cur += &c;
+            ring.add(&mut cur, c);
         } else {
-            if !cur.is_zero() {
+            let done = std::mem::replace(&mut cur, c);
+            if !C::is_zero(&done) {
                 keys.push(cur_key);
-                coeffs.push(cur);
+                coeffs.push(done);
             }
             cur_key = key;
-            cur = c;
         }
         if j + 1 < kb.len() {
             col[i] += 1;
@@ -393,11 +452,47 @@ fn mul_packed<K: Key>(a: &[Term], b: &[Term], packing: Packing) -> Vec<Term> {
             sift_up(&mut heap, Head { key: ka[i + 1] + kb[0], row: row + 1 });
         }
     }
-    if !cur.is_zero() {
+    if !C::is_zero(&cur) {
         keys.push(cur_key);
         coeffs.push(cur);
     }
-    keys.into_iter().map(|k| packing.unpack_key(k)).zip(coeffs).collect()
+    (keys, coeffs)
+}
+
+/// `a · b` on keys of type `K` (`packing.width() <= K::BITS`), both with at least one term.
+fn mul_packed<K: Key>(a: &[Term], b: &[Term], packing: Packing) -> Vec<Term> {
+    debug_assert!(packing.width() <= K::BITS && !a.is_empty() && !b.is_empty());
+    let (a, b) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+    let key = |(m, _): &Term| {
+        let k = packing.pack(m);
+        debug_assert_eq!(&packing.unpack(k), m);
+        K::from_wide(k)
+    };
+    let ka: SmallVec<[K; 16]> = a.iter().map(key).collect();
+    let kb: SmallVec<[K; 32]> = b.iter().map(key).collect();
+    // The packed order must be the monomial order: the terms are strictly descending.
+    debug_assert!(ka.windows(2).all(|w| w[0] > w[1]) && kb.windows(2).all(|w| w[0] > w[1]));
+    // Monomials are made from the keys at the end, in a loop of their own.
+    let ints = |p: &[Term]| p.iter().map(|(_, c)| c.as_i64()).collect::<Option<SmallVec<[i64; 32]>>>();
+    if let (Some(ia), Some(ib)) = (ints(a), ints(b)) {
+        let mut ring = Machine { overflow: false };
+        let (keys, coeffs) = heap_product(&ka, &kb, &ia, &ib, &mut ring);
+        if !ring.overflow {
+            let mut out = Vec::with_capacity(keys.len());
+            for (&k, c) in keys.iter().zip(coeffs) {
+                out.push((packing.unpack(k), Rational::from_i128_int(c)));
+            }
+            return out;
+        }
+    }
+    let ra: SmallVec<[&Rational; 16]> = a.iter().map(|(_, c)| c).collect();
+    let rb: SmallVec<[&Rational; 32]> = b.iter().map(|(_, c)| c).collect();
+    let (keys, coeffs) = heap_product(&ka, &kb, &ra, &rb, &mut Exact(std::marker::PhantomData));
+    let mut out = Vec::with_capacity(keys.len());
+    for (&k, c) in keys.iter().zip(coeffs) {
+        out.push((packing.unpack(k), c));
+    }
+    out
 }
 
 impl Poly {
@@ -1005,9 +1100,8 @@ mod tests {
                 for a in &ms {
                     let ka = p.pack(a);
                     assert_eq!(&p.unpack(ka), a, "{bits} bits, {nvars} vars");
-                    assert_eq!(&p.unpack_key(ka), a);
                     if p.width() <= 64 {
-                        assert_eq!(&p.unpack_key(ka as u64), a);
+                        assert_eq!(&p.unpack(ka as u64), a);
                     }
                     assert!(ka >> p.width().min(127) == 0 || p.width() == 128);
                     for b in &ms {
@@ -1027,7 +1121,7 @@ mod tests {
         assert_eq!(Packing::new(16, 255).map(Packing::width), Some(128));
         assert_eq!(Packing::new(16, 15).map(Packing::width), Some(64));
         assert_eq!(Packing::new(20, 10).map(Packing::width), Some(80));
-        assert_eq!(Packing::new(0, 0).map(|p| p.unpack(0)), Some(Monomial::one()));
+        assert_eq!(Packing::new(0, 0).map(|p| p.unpack(0u64)), Some(Monomial::one()));
     }
 
     #[test]
@@ -1075,6 +1169,29 @@ mod tests {
             }
         }
         assert!(paths.iter().all(|&n| n > 10), "paths exercised: {paths:?}");
+    }
+
+    #[test]
+    fn machine_integer_products_fall_back_when_sums_overflow() {
+        let max = Rational::from_i64(i64::MAX);
+        let min = Rational::from_i64(i64::MIN);
+        let s = &Poly::term(mono(&[1]), min.clone()) + &Poly::term(mono(&[0, 1]), min.clone());
+        // The q0·q1 coefficient is 2·(−2^63)² = 2^127, past i128: redone exactly.
+        let sq = &s * &s;
+        let two_min_sq = &(&min * &min) * &Rational::from_i64(2);
+        assert_eq!(sq.terms()[1], (mono(&[1, 1]), two_min_sq));
+        assert_eq!(sq, s.mul_generic(&s));
+        // 2·(2^63 − 1)² just fits.
+        let s = &Poly::term(mono(&[1]), max.clone()) + &Poly::term(mono(&[0, 1]), max.clone());
+        assert_eq!((&s * &s).terms()[1], (mono(&[1, 1]), &(&max * &max) * &Rational::from_i64(2)));
+        // (−2^63)² = 2^126 fits an i128 but not an i64: a big coefficient from the fast path.
+        let t = &Poly::term(mono(&[1]), min.clone()) + &Poly::term(mono(&[0, 1]), r(1, 1));
+        let tt = &t * &t;
+        assert_eq!(tt.terms()[0], (mono(&[2]), &min * &min));
+        assert_eq!(tt, t.mul_generic(&t));
+        // A fraction anywhere takes the exact path.
+        let f = &s + &c(1, 3);
+        assert_eq!(&f * &s, f.mul_generic(&s));
     }
 
     #[test]

@@ -162,6 +162,20 @@ impl Rational {
         }
     }
 
+    /// The integer `n`.
+    #[inline(always)]
+    pub(crate) fn from_i128_int(n: i128) -> Rational {
+        match i64::try_from(n) {
+            Ok(n) => Rational::small(n, 1),
+            Err(_) => Rational::from_big_i128(n),
+        }
+    }
+
+    #[inline(never)]
+    fn from_big_i128(n: i128) -> Rational {
+        Rational::from_big_reduced(BigRational::from_integer(BigInt::from(n)))
+    }
+
     /// Takes any `BigRational`, reducing it and demoting it to the small form when it fits.
     ///
     /// A zero denominator can only come from `Ratio::new_raw`; it trips a debug assertion and is
