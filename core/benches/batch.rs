@@ -1,7 +1,7 @@
 //! Batch quaternion → rotation-matrix conversion, side by side: versor's AoS and SoA loops,
-//! nalgebra's and glam's conversions in an AoS loop, and three memory baselines that read and
-//! write the same bytes with trivial work (AoS plain stores, SoA plain stores, SoA streaming
-//! stores).
+//! versor's SoA loop with streaming stores, nalgebra's and glam's conversions in an AoS loop, and
+//! three memory baselines that read and write the same bytes with trivial work (AoS plain stores,
+//! SoA plain stores, SoA streaming stores).
 //!
 //! Groups `f32_1024`, `f32_4M`, `f64_1024`, `f64_4M`: 1,024 elements stay in L1/L2, 4,194,304
 //! elements (208 MiB in f32, 416 MiB in f64 per layout) are far out of the 32 MiB L3. The
@@ -23,7 +23,7 @@ use versor::batch::{self, MatSoa, QuatSoa};
 
 /// What the benchmark needs of `f32` and `f64`: versor, nalgebra and glam types, and the
 /// streaming-store baseline (which is written with intrinsics per type).
-trait Scalar: versor::Real + RealField + Copy + Default {
+trait Scalar: versor::batch::Stream + RealField + Copy + Default {
     type GlamQuat: Copy;
     type GlamMat: Copy + Default;
     const NAME: &'static str;
@@ -329,8 +329,9 @@ fn group<T: Scalar>(c: &mut Criterion, n: usize, label: &str) {
     g.bench_function("versor_unit_aos", |b| {
         b.iter(|| batch::rotation_unit_aos(black_box(&d.aos_in), black_box(&mut d.aos_out)).unwrap())
     });
-    let soa: [(&str, SoaFn<T>); 3] = [
+    let soa: [(&str, SoaFn<T>); 4] = [
         ("versor_unit_soa", batch::rotation_unit_soa),
+        ("versor_unit_soa_stream", batch::rotation_unit_soa_stream),
         ("versor_normalised_soa", batch::rotation_normalised_soa),
         ("versor_homogeneous_soa", batch::rotation_homogeneous_soa),
     ];

@@ -9,6 +9,9 @@
 //! - **structure-of-arrays** (SoA) loops, one slice per component: the input [`QuatSoa`], the
 //!   output [`MatSoa`] (nine slices, row-major entry `k = 3 * i + j`), and
 //!   [`rotation_unit_soa`], [`rotation_normalised_soa`], [`rotation_homogeneous_soa`];
+//! - the same SoA loops with **streaming** (non-temporal) stores for `f32` and `f64` ([`Stream`]):
+//!   [`rotation_unit_soa_stream`], [`rotation_normalised_soa_stream`],
+//!   [`rotation_homogeneous_soa_stream`], for batches far larger than the last-level cache;
 //! - [`LengthMismatch`], the only error: every function checks all lengths first and returns it
 //!   without writing anything; none of them panics.
 //!
@@ -22,8 +25,11 @@
 //! 2 × f64 on the x86_64 baseline, wider with `-C target-cpu`). The AoS loop has to gather and
 //! scatter interleaved components: LLVM vectorises it with shuffles in f32 and only within one
 //! element in f64, at about half the SoA speed in cache. Out of cache both are bound by memory
-//! bandwidth (16 bytes read and 36 written per f32 element). `benches/batch.rs` measures all of
-//! this against nalgebra, glam and plain-copy floors.
+//! bandwidth (16 bytes read and 36 written per f32 element), and a plain store first reads the
+//! line it writes into the cache: the `_stream` variants write whole lines past the cache
+//! instead, which saves that read. In cache they are slower (the results are not left in the
+//! cache for the next step), so use them only for batches that do not fit. `benches/batch.rs`
+//! measures all of this against nalgebra, glam and plain-copy floors.
 //!
 //! Place the thirteen SoA arrays at different offsets modulo 4 KiB. Separate large allocations
 //! all start at the same offset (the allocator takes them from `mmap`), so element `i` of every
@@ -267,6 +273,206 @@ pub fn rotation_homogeneous_soa<T: Real>(
     soa(q, out, kernels::rotation_homogeneous)
 }
 
+/// Elements per block of the streaming loops: one 64-byte cache line of `f32`, two of `f64`.
+const BLOCK: usize = 16;
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for f32 {}
+    impl Sealed for f64 {}
+}
+
+/// The scalars the streaming batch functions write with non-temporal stores: `f32` and `f64`.
+///
+/// Sealed: the stores are written with the intrinsics of each type.
+pub trait Stream: Real + sealed::Sealed {
+    /// Writes `src` to `dst[0..BLOCK]`, bypassing the cache where the target has streaming
+    /// stores (x86_64: `movntps`/`movntpd` when `dst` is 16-byte aligned, else `movnti`).
+    ///
+    /// # Safety
+    /// `dst..dst + BLOCK` must be valid for writes and aligned for `Self`.
+    #[doc(hidden)]
+    unsafe fn stream_block(dst: *mut Self, src: &[Self; BLOCK]);
+}
+
+impl Stream for f32 {
+    #[inline(always)]
+    unsafe fn stream_block(dst: *mut f32, src: &[f32; BLOCK]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use core::arch::x86_64::{_mm_loadu_ps, _mm_stream_ps, _mm_stream_si32};
+            // SAFETY: the caller guarantees `dst[..BLOCK]` is writable and aligned for `f32`;
+            // `movntps` is only used on a 16-byte aligned `dst`; SSE is in the x86_64 baseline.
+            unsafe {
+                if dst.addr() % 16 == 0 {
+                    for k in 0..BLOCK / 4 {
+                        _mm_stream_ps(dst.add(4 * k), _mm_loadu_ps(src.as_ptr().add(4 * k)));
+                    }
+                } else {
+                    for (k, v) in src.iter().enumerate() {
+                        _mm_stream_si32(dst.add(k).cast::<i32>(), v.to_bits() as i32);
+                    }
+                }
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        // SAFETY: the caller guarantees `dst[..BLOCK]` is writable and aligned.
+        unsafe {
+            core::ptr::copy_nonoverlapping(src.as_ptr(), dst, BLOCK)
+        }
+    }
+}
+
+impl Stream for f64 {
+    #[inline(always)]
+    unsafe fn stream_block(dst: *mut f64, src: &[f64; BLOCK]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use core::arch::x86_64::{_mm_loadu_pd, _mm_stream_pd, _mm_stream_si64};
+            // SAFETY: as for `f32`; SSE2 is in the x86_64 baseline.
+            unsafe {
+                if dst.addr() % 16 == 0 {
+                    for k in 0..BLOCK / 2 {
+                        _mm_stream_pd(dst.add(2 * k), _mm_loadu_pd(src.as_ptr().add(2 * k)));
+                    }
+                } else {
+                    for (k, v) in src.iter().enumerate() {
+                        _mm_stream_si64(dst.add(k).cast::<i64>(), v.to_bits() as i64);
+                    }
+                }
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        // SAFETY: the caller guarantees `dst[..BLOCK]` is writable and aligned.
+        unsafe {
+            core::ptr::copy_nonoverlapping(src.as_ptr(), dst, BLOCK)
+        }
+    }
+}
+
+/// The SoA loop with streaming stores: plain stores up to the first 64-byte boundary of `m[0]`,
+/// then blocks of [`BLOCK`] elements computed into a buffer and streamed out array by array
+/// (whole lines back to back, so each write-combining buffer fills and leaves at once), then
+/// plain stores for the rest, and a store fence so the results are visible to later loads.
+///
+/// Large allocations usually share their offset modulo 64 (the allocator maps them from fresh
+/// pages), so aligning `m[0]` aligns them all; arrays at other offsets are still written
+/// correctly, with partial lines.
+#[inline(always)]
+fn soa_stream<T: Stream>(
+    q: QuatSoa<'_, T>,
+    out: MatSoa<'_, T>,
+    kernel: impl Fn([T; 4]) -> [[T; 3]; 3] + Copy,
+) -> Result<(), LengthMismatch> {
+    let n = q.w.len();
+    check(n, q.x.len())?;
+    check(n, q.y.len())?;
+    check(n, q.z.len())?;
+    for m in &out.m {
+        check(n, m.len())?;
+    }
+    let [m0, m1, m2, m3, m4, m5, m6, m7, m8] = out.m;
+    let size = core::mem::size_of::<T>();
+    let head = (((64 - m0.as_ptr().addr() % 64) % 64) / size).min(n);
+    let blocks = (n - head) / BLOCK;
+    let tail = head + blocks * BLOCK;
+    {
+        soa_loop(
+            head,
+            [&q.w[..head], &q.x[..head], &q.y[..head], &q.z[..head]],
+            kernel,
+            &mut m0[..head],
+            &mut m1[..head],
+            &mut m2[..head],
+            &mut m3[..head],
+            &mut m4[..head],
+            &mut m5[..head],
+            &mut m6[..head],
+            &mut m7[..head],
+            &mut m8[..head],
+        );
+    }
+    let zero = T::constant(0, 1);
+    let ms = [m0.as_mut_ptr(), m1.as_mut_ptr(), m2.as_mut_ptr(), m3.as_mut_ptr(), m4.as_mut_ptr()];
+    let ms2 = [m5.as_mut_ptr(), m6.as_mut_ptr(), m7.as_mut_ptr(), m8.as_mut_ptr()];
+    let (w, x, y, z) = (&q.w[head..tail], &q.x[head..tail], &q.y[head..tail], &q.z[head..tail]);
+    for b in 0..blocks {
+        let mut buf = [[zero; BLOCK]; 9];
+        let o = b * BLOCK;
+        let (w, x, y, z) = (&w[o..o + BLOCK], &x[o..o + BLOCK], &y[o..o + BLOCK], &z[o..o + BLOCK]);
+        for l in 0..BLOCK {
+            let r = kernel([w[l], x[l], y[l], z[l]]);
+            for (e, v) in r.as_flattened().iter().enumerate() {
+                buf[e][l] = *v;
+            }
+        }
+        for (e, p) in ms.iter().chain(&ms2).enumerate() {
+            // SAFETY: every output has length `n` and `head + o + BLOCK <= tail <= n`; the
+            // pointers come from the `&mut` slices, which nothing else touches meanwhile.
+            unsafe { T::stream_block(p.add(head + o), &buf[e]) };
+        }
+    }
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: `sfence` has no preconditions; SSE is in the x86_64 baseline.
+    unsafe {
+        core::arch::x86_64::_mm_sfence()
+    };
+    soa_loop(
+        n - tail,
+        [&q.w[tail..], &q.x[tail..], &q.y[tail..], &q.z[tail..]],
+        kernel,
+        &mut m0[tail..],
+        &mut m1[tail..],
+        &mut m2[tail..],
+        &mut m3[tail..],
+        &mut m4[tail..],
+        &mut m5[tail..],
+        &mut m6[tail..],
+        &mut m7[tail..],
+        &mut m8[tail..],
+    );
+    Ok(())
+}
+
+/// [`rotation_unit_soa`] with non-temporal (streaming) stores, for batches far larger than the
+/// last-level cache: the 36 or 72 bytes written per element then go straight to memory instead
+/// of first being read into the cache. Slower than [`rotation_unit_soa`] on data that fits in
+/// the cache (the results are not left there for the next step).
+///
+/// # Errors
+/// [`LengthMismatch`] unless all four input and nine output slices have the same length;
+/// nothing is written then.
+pub fn rotation_unit_soa_stream<T: Stream>(
+    q: QuatSoa<'_, T>,
+    out: MatSoa<'_, T>,
+) -> Result<(), LengthMismatch> {
+    soa_stream(q, out, kernels::rotation_unit)
+}
+
+/// [`rotation_normalised_soa`] with non-temporal stores (see [`rotation_unit_soa_stream`]).
+///
+/// # Errors
+/// [`LengthMismatch`] unless all four input and nine output slices have the same length;
+/// nothing is written then.
+pub fn rotation_normalised_soa_stream<T: Stream>(
+    q: QuatSoa<'_, T>,
+    out: MatSoa<'_, T>,
+) -> Result<(), LengthMismatch> {
+    soa_stream(q, out, kernels::rotation_normalised)
+}
+
+/// [`rotation_homogeneous_soa`] with non-temporal stores (see [`rotation_unit_soa_stream`]).
+///
+/// # Errors
+/// [`LengthMismatch`] unless all four input and nine output slices have the same length;
+/// nothing is written then.
+pub fn rotation_homogeneous_soa_stream<T: Stream>(
+    q: QuatSoa<'_, T>,
+    out: MatSoa<'_, T>,
+) -> Result<(), LengthMismatch> {
+    soa_stream(q, out, kernels::rotation_homogeneous)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -359,6 +565,55 @@ mod tests {
         soa_equals_kernel(rotation_unit_soa, kernels::rotation_unit, true);
         soa_equals_kernel(rotation_normalised_soa, kernels::rotation_normalised, false);
         soa_equals_kernel(rotation_homogeneous_soa, kernels::rotation_homogeneous, false);
+        soa_equals_kernel(rotation_unit_soa_stream, kernels::rotation_unit, true);
+        soa_equals_kernel(rotation_normalised_soa_stream, kernels::rotation_normalised, false);
+        soa_equals_kernel(rotation_homogeneous_soa_stream, kernels::rotation_homogeneous, false);
+    }
+
+    /// The streaming loop has a head up to the first 64-byte boundary of `m[0]`, whole blocks and a
+    /// tail: every length and every start offset of the outputs (including ones that differ
+    /// between arrays, so some are written with `movnti`) must give the per-element results.
+    fn stream_equals_kernel_at_every_offset<T: Stream + core::fmt::Debug>(
+        of: fn(f64) -> T,
+        bits: fn(T) -> u64,
+    ) {
+        const CAP: usize = 3 * BLOCK + 40;
+        let mut r = sample(11);
+        let q: [[T; 4]; CAP] = core::array::from_fn(|_| {
+            let q = [r(), r(), r(), r()];
+            let n = libm_sqrt(q.iter().map(|c| c * c).sum());
+            q.map(|c| of(c / n))
+        });
+        let (w, x, y, z) = (q.map(|c| c[0]), q.map(|c| c[1]), q.map(|c| c[2]), q.map(|c| c[3]));
+        let nan = of(f64::NAN);
+        for len in [0, 1, BLOCK - 1, BLOCK, BLOCK + 1, 2 * BLOCK + 3, 3 * BLOCK + 1] {
+            for start in 0..BLOCK {
+                let mut buf = [[nan; CAP]; 9];
+                let [m0, m1, m2, m3, m4, m5, m6, m7, m8] = &mut buf;
+                // Array k starts `start + k` elements in: their offsets modulo 64 bytes differ.
+                let mut m: [&mut [T]; 9] = [m0, m1, m2, m3, m4, m5, m6, m7, m8];
+                for (k, mk) in m.iter_mut().enumerate() {
+                    let s = core::mem::take(mk);
+                    *mk = &mut s[start + k..start + k + len];
+                }
+                let input = QuatSoa { w: &w[..len], x: &x[..len], y: &y[..len], z: &z[..len] };
+                rotation_unit_soa_stream(input, MatSoa { m }).unwrap();
+                for (k, row) in buf.iter().enumerate() {
+                    for (i, v) in row.iter().enumerate() {
+                        let inside = (start + k..start + k + len).contains(&i);
+                        let want =
+                            if inside { kernels::rotation_unit(q[i - start - k])[k / 3][k % 3] } else { nan };
+                        assert_eq!(bits(*v), bits(want), "len {len}, start {start}, entry {k}, index {i}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn streaming_batches_equal_per_element_kernels_at_every_offset() {
+        stream_equals_kernel_at_every_offset::<f64>(|v| v, f64::to_bits);
+        stream_equals_kernel_at_every_offset::<f32>(|v| v as f32, |v| u64::from(v.to_bits()));
     }
 
     #[test]
@@ -390,7 +645,15 @@ mod tests {
     fn soa_length_mismatch_is_an_error_and_writes_nothing() {
         let q = quats(5, true);
         let (w, x, y, z) = (q.map(|c| c[0]), q.map(|c| c[1]), q.map(|c| c[2]), q.map(|c| c[3]));
-        for f in [rotation_unit_soa, rotation_normalised_soa, rotation_homogeneous_soa] as [SoaFn; 3] {
+        for f in [
+            rotation_unit_soa,
+            rotation_normalised_soa,
+            rotation_homogeneous_soa,
+            rotation_unit_soa_stream,
+            rotation_normalised_soa_stream,
+            rotation_homogeneous_soa_stream,
+        ] as [SoaFn; 6]
+        {
             // A short input component, each one in turn.
             for c in 0..4 {
                 let mut ins = [&w[..], &x[..], &y[..], &z[..]];

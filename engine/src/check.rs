@@ -298,3 +298,163 @@ pub fn show(p: &Poly, style: PolyStyle, names: &[String]) -> String {
     };
     p.display(style, &name).to_string()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::value::Shape;
+
+    fn v(i: u16) -> Poly {
+        Poly::var(Var(i))
+    }
+
+    fn c(n: i64) -> Poly {
+        Poly::constant(Rational::new(n, 1).unwrap())
+    }
+
+    fn hyp(label: &str, generators: Vec<Poly>) -> Hypothesis {
+        Hypothesis { label: label.to_string(), generators, span: Span::default() }
+    }
+
+    /// The verdict on the scalar claim `lhs = rhs`.
+    fn verdict(ch: &mut Checker, lhs: Poly, rhs: Poly) -> Verdict {
+        let residual = lhs.sub(&rhs);
+        ch.check(&Value::scalar(lhs), &Value::scalar(rhs), &[residual])
+    }
+
+    /// x² + y² − 1 (the unit circle) as (C), y as (Y): three variables x, y, z.
+    fn circle_and_axis() -> Checker {
+        let mut ch = Checker::new(10_000, 3);
+        ch.assume(hyp("C", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).sub(&c(1))]));
+        ch.assume(hyp("Y", vec![v(1)]));
+        ch
+    }
+
+    #[test]
+    fn verdict_accessors() {
+        let fails = Verdict::Fails(Box::new(Failure {
+            entry: "value".into(),
+            entry_index: 0,
+            residual: c(1),
+            hypotheses: vec!["C".into()],
+            point: vec![],
+            lhs_value: Rational::new(1, 1).unwrap(),
+            rhs_value: Rational::new(0, 1).unwrap(),
+        }));
+        let under = Verdict::HoldsUnder(vec!["A".into(), "B".into()]);
+        let undecided = Verdict::Undecided("why".into());
+        assert!(Verdict::Holds.holds() && under.holds());
+        assert!(!fails.holds() && !undecided.holds());
+        assert_eq!(under.hypotheses(), ["A".to_string(), "B".to_string()]);
+        assert!(Verdict::Holds.hypotheses().is_empty() && fails.hypotheses().is_empty());
+        let order: Vec<u8> = [&Verdict::Holds, &under, &undecided, &fails].map(Verdict::severity).to_vec();
+        assert_eq!(order, [0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn an_identity_holds_without_hypotheses() {
+        let mut ch = circle_and_axis();
+        let (x, y) = (v(0), v(1));
+        let square = x.add(&y).mul(&x.add(&y));
+        let expanded = x.mul(&x).add(&c(2).mul(&x).mul(&y)).add(&y.mul(&y));
+        assert_eq!(verdict(&mut ch, square, expanded), Verdict::Holds);
+    }
+
+    #[test]
+    fn the_smallest_set_of_hypotheses_is_reported() {
+        let mut ch = circle_and_axis();
+        assert_eq!(ch.hypotheses().iter().map(|h| h.label.as_str()).collect::<Vec<_>>(), ["C", "Y"]);
+        let (x, y) = (v(0), v(1));
+        // x² + y² = 1 needs (C) only, x y = 0 needs (Y) only, x² = 1 needs both.
+        assert_eq!(verdict(&mut ch, x.mul(&x).add(&y.mul(&y)), c(1)), Verdict::HoldsUnder(vec!["C".into()]));
+        assert_eq!(verdict(&mut ch, x.mul(&y), c(0)), Verdict::HoldsUnder(vec!["Y".into()]));
+        assert_eq!(verdict(&mut ch, x.mul(&x), c(1)), Verdict::HoldsUnder(vec!["C".into(), "Y".into()]));
+    }
+
+    #[test]
+    fn bases_are_of_the_masked_hypotheses() {
+        let mut ch = circle_and_axis();
+        let (x, y) = (v(0), v(1));
+        let circle = x.mul(&x).add(&y.mul(&y)).sub(&c(1));
+        let only_c = ch.basis(0b01).unwrap();
+        assert!(only_c.reduce(&circle).is_zero() && !only_c.reduce(&y).is_zero());
+        let only_y = ch.basis(0b10).unwrap();
+        assert!(only_y.reduce(&y).is_zero() && !only_y.reduce(&circle).is_zero());
+        let both = ch.basis(0b11).unwrap();
+        assert!(both.reduce(&x.mul(&x).sub(&c(1))).is_zero());
+        assert!(!ch.inconsistent());
+    }
+
+    #[test]
+    fn a_false_claim_fails_at_an_exact_point_on_the_hypotheses() {
+        let mut ch = Checker::new(10_000, 0);
+        ch.set_nvars(3);
+        let (x, y, z) = (v(0), v(1), v(2));
+        let circle = x.mul(&x).add(&y.mul(&y)).sub(&c(1));
+        ch.assume(hyp("C", vec![circle.clone()]));
+        // A vector claim whose second entry is false on the circle.
+        let lhs = Value::new(Shape::Vector, vec![x.mul(&x), x.clone(), z.clone()]);
+        let rhs = Value::new(Shape::Vector, vec![c(1).sub(&y.mul(&y)), y.clone(), z.clone()]);
+        let residuals: Vec<Poly> = lhs.num.iter().zip(&rhs.num).map(|(a, b)| a.sub(b)).collect();
+        let Verdict::Fails(f) = ch.check(&lhs, &rhs, &residuals) else { panic!("x = y on the circle") };
+        assert_eq!((f.entry_index, f.hypotheses.clone()), (1, vec!["C".to_string()]));
+        assert_eq!(f.entry, Shape::Vector.entry_name(1));
+        assert_eq!(f.residual, x.sub(&y));
+        let mut point = vec![Rational::new(0, 1).unwrap(); 3];
+        for (var, value) in &f.point {
+            point[var.0 as usize] = value.clone();
+        }
+        assert!(circle.eval(&point).is_zero(), "the point is on the circle");
+        assert_eq!((x.eval(&point), y.eval(&point)), (f.lhs_value.clone(), f.rhs_value.clone()));
+        assert_ne!(f.lhs_value, f.rhs_value);
+    }
+
+    #[test]
+    fn contradictory_hypotheses_decide_nothing() {
+        let mut ch = Checker::new(10_000, 1);
+        ch.assume(hyp("Z", vec![v(0)]));
+        ch.assume(hyp("O", vec![v(0).sub(&c(1))]));
+        assert!(ch.inconsistent());
+        let Verdict::Undecided(why) = verdict(&mut ch, c(0), c(1)) else { panic!("vacuous") };
+        assert!(why.contains("contradict") && why.contains("Z, O"), "{why}");
+    }
+
+    #[test]
+    fn too_many_hypotheses_are_undecided_with_the_limit_named() {
+        let mut ch = Checker::with_limits(10_000, 1, 2);
+        ch.assume(hyp("A", vec![v(0)]));
+        assert_eq!(verdict(&mut ch, v(0), c(0)), Verdict::HoldsUnder(vec!["A".into()]));
+        ch.assume(hyp("B", vec![v(1)]));
+        let Verdict::Undecided(why) = verdict(&mut ch, v(0), c(0)) else { panic!("over the limit") };
+        assert!(why.contains("max_hypotheses") && why.contains("2 hypotheses"), "{why}");
+        // An identity needs no hypotheses, so the limit does not matter.
+        assert_eq!(verdict(&mut ch, v(0), v(0)), Verdict::Holds);
+    }
+
+    #[test]
+    fn an_exhausted_reduction_budget_is_undecided() {
+        let mut ch = Checker::new(1, 3);
+        let (x, y, z) = (v(0), v(1), v(2));
+        ch.assume(hyp("P", vec![x.mul(&y).sub(&z), y.mul(&z).sub(&x), z.mul(&x).sub(&y)]));
+        let Verdict::Undecided(why) = verdict(&mut ch, x.mul(&y).mul(&z), x.mul(&x)) else {
+            panic!("one step is not enough")
+        };
+        assert!(why.contains("max_groebner_steps"), "{why}");
+    }
+
+    #[test]
+    fn the_greedy_subset_search_is_minimal_past_the_exhaustive_limit() {
+        // Twelve hypotheses vi = i; the claim v3 + v7 = 10 needs exactly two of them.
+        let mut ch = Checker::new(10_000, 12);
+        for i in 0..12 {
+            ch.assume(hyp(&format!("H{i}"), vec![v(i).sub(&c(i64::from(i)))]));
+        }
+        assert_eq!(
+            verdict(&mut ch, v(3).add(&v(7)), c(10)),
+            Verdict::HoldsUnder(vec!["H3".into(), "H7".into()])
+        );
+        // And a false one fails on the point the hypotheses fix.
+        let Verdict::Fails(f) = verdict(&mut ch, v(3), c(4)) else { panic!("v3 = 3") };
+        assert_eq!((f.lhs_value, f.rhs_value), (Rational::new(3, 1).unwrap(), Rational::new(4, 1).unwrap()));
+    }
+}
