@@ -585,21 +585,42 @@ pub fn generate(
     // Straight-line program, then an exact re-check that it computes the verified entries.
     let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
     let expanded = build::build(&named, &entries.num, &entries.den).map_err(|m| err_at(sig.span(), m))?;
-    verify_program(&expanded, &named, &entries)
-        .map_err(|m| err_at(sig.span(), format!("internal error: {m}")))?;
     // The claim's side as written may be cheaper than any expansion (𝐭 = 2 (𝐪 × 𝐯) forms). It
     // computes the verified left side itself, which equals the form's entries where the form's
     // hypotheses hold; it is used only if it is cheaper and re-checks exactly.
     let as_written = match (form, lhs_node) {
         (Form::Homogeneous | Form::Unit, Some(id)) => {
             crate::codegen::structural::translate(&r.prog, id, &named)
-                .filter(|s| verify_program(s, &named, &value).is_ok())
+                .filter(|s| s.op_count().total() < expanded.op_count().total())
         }
         _ => None,
     };
-    let (slp, written) = match as_written {
-        Some(s) if s.op_count().total() < expanded.op_count().total() => (s, true),
-        _ => (expanded, false),
+    // The size limit comes before the exact re-check, whose cost grows with the program.
+    let too_big = |ops: OpCount| {
+        err_at(
+            sig.ident.span(),
+            format!(
+                "the kernel would take {} operations, more than the limit `max_kernel_ops` = {}; {}",
+                ops.total(),
+                limits.max_kernel_ops,
+                Limits::how_to_raise("max_kernel_ops")
+            ),
+        )
+    };
+    let smallest = as_written.as_ref().unwrap_or(&expanded).op_count();
+    if smallest.total() > limits.max_kernel_ops {
+        return Err(too_big(smallest));
+    }
+    let (slp, written) = match as_written.filter(|s| verify_program(s, &named, &value).is_ok()) {
+        Some(s) => (s, true),
+        None => {
+            if expanded.op_count().total() > limits.max_kernel_ops {
+                return Err(too_big(expanded.op_count()));
+            }
+            verify_program(&expanded, &named, &entries)
+                .map_err(|m| err_at(sig.span(), format!("internal error: {m}")))?;
+            (expanded, false)
+        }
     };
     let ops = slp.op_count();
 

@@ -26,6 +26,9 @@ pub struct Limits {
     /// Readings of one claim with unbracketed `×` chains (each chain of n operands has
     /// Catalan(n−1) groupings).
     pub max_readings: usize,
+    /// Operations of one generated kernel (the macro refuses to emit a function larger than
+    /// this: a valid derivation can still expand into more code than anyone wants compiled).
+    pub max_kernel_ops: usize,
 }
 
 impl Default for Limits {
@@ -40,6 +43,7 @@ impl Default for Limits {
             max_groebner_steps: 200_000,
             max_hypotheses: 16,
             max_readings: 64,
+            max_kernel_ops: 4_096,
         }
     }
 }
@@ -56,6 +60,7 @@ impl Limits {
         ("max_groebner_steps", "reduction steps of one Gröbner-basis computation"),
         ("max_hypotheses", "hypotheses in force for one claim"),
         ("max_readings", "readings of a claim with unbracketed × chains"),
+        ("max_kernel_ops", "operations of one generated kernel"),
     ];
 
     /// Sets a limit by name; `Err` says which names exist or why the value is refused.
@@ -82,6 +87,7 @@ impl Limits {
                 self.max_hypotheses = value as usize
             }
             "max_readings" => self.max_readings = usize::try_from(value).map_err(|_| too_big())?,
+            "max_kernel_ops" => self.max_kernel_ops = usize::try_from(value).map_err(|_| too_big())?,
             _ => {
                 let names: Vec<&str> = Self::NAMES.iter().map(|(n, _)| *n).collect();
                 return Err(format!("unknown limit `{name}`; the limits are {}", names.join(", ")));
