@@ -33,6 +33,8 @@ use crate::replay::{Replay, replay};
 use crate::report::{paren_labels, verdict_word};
 use crate::value::{Bounds, Shape, Value};
 
+mod pivot;
+
 /// Which form of the verified entries the kernel computes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Form {
@@ -42,6 +44,8 @@ pub enum Form {
     Unit,
     /// Divided by |q|² of the first quaternion input: a rotation for any q ≠ 0.
     Normalised,
+    /// A choice between branch claims `4 qk q = …` by the largest pivot (Shepperd's method).
+    Pivot,
 }
 
 impl Form {
@@ -50,6 +54,7 @@ impl Form {
             "homogeneous" => Some(Form::Homogeneous),
             "unit" => Some(Form::Unit),
             "normalised" | "normalized" => Some(Form::Normalised),
+            "pivot" => Some(Form::Pivot),
             _ => None,
         }
     }
@@ -59,18 +64,24 @@ impl Form {
             Form::Homogeneous => "homogeneous",
             Form::Unit => "unit",
             Form::Normalised => "normalised",
+            Form::Pivot => "pivot",
         }
     }
 }
 
-/// The macro's arguments: `claim = "(A.38)"`, optionally `derivation = "path"`, `form = "unit"`,
-/// `layout = "column-major"`, `real = path::Trait`, `limits(max_terms = 10)`.
+/// The macro's arguments: `claim = "(A.38)"` or `branches = ["(S.20)", …]`, optionally
+/// `derivation = "path"`, `form = "unit"`, `layout = "column-major"`, `real = path::Trait`,
+/// `real_ord = path::Trait`, `limits(max_terms = 10)`.
 pub struct KernelArgs {
     pub derivation: Option<syn::LitStr>,
     pub claim: Option<syn::LitStr>,
+    /// The branch claims of a pivoting kernel (form "pivot"), and the `branches` key.
+    pub branches: Option<(syn::Ident, Vec<syn::LitStr>)>,
     pub form: Option<syn::LitStr>,
     pub layout: Option<syn::LitStr>,
     pub real: Option<syn::Path>,
+    /// The trait with `sqrt` and comparisons that pivoting kernels need of a generic `T`.
+    pub real_ord: Option<syn::Path>,
     pub limits: Vec<(syn::Ident, syn::LitInt)>,
 }
 
@@ -79,9 +90,11 @@ impl Parse for KernelArgs {
         let mut args = KernelArgs {
             derivation: None,
             claim: None,
+            branches: None,
             form: None,
             layout: None,
             real: None,
+            real_ord: None,
             limits: Vec::new(),
         };
         while !input.is_empty() {
@@ -106,8 +119,25 @@ impl Parse for KernelArgs {
                     "claim" => &mut args.claim,
                     "form" => &mut args.form,
                     "layout" => &mut args.layout,
-                    "real" => {
-                        args.real = Some(input.parse()?);
+                    "real" | "real_ord" => {
+                        let slot = if name == "real" { &mut args.real } else { &mut args.real_ord };
+                        if slot.is_some() {
+                            return Err(syn::Error::new(key.span(), format!("`{name}` is given twice")));
+                        }
+                        *slot = Some(input.parse()?);
+                        if !input.is_empty() {
+                            input.parse::<syn::Token![,]>()?;
+                        }
+                        continue;
+                    }
+                    "branches" => {
+                        if args.branches.is_some() {
+                            return Err(syn::Error::new(key.span(), "`branches` is given twice"));
+                        }
+                        let content;
+                        syn::bracketed!(content in input);
+                        let lits = content.parse_terminated(<syn::LitStr as Parse>::parse, syn::Token![,])?;
+                        args.branches = Some((key, lits.into_iter().collect()));
                         if !input.is_empty() {
                             input.parse::<syn::Token![,]>()?;
                         }
@@ -117,7 +147,7 @@ impl Parse for KernelArgs {
                         return Err(syn::Error::new(
                             key.span(),
                             format!(
-                                "unknown argument `{name}`; the arguments are claim, derivation, form, layout, real, limits(…)"
+                                "unknown argument `{name}`; the arguments are claim, branches, derivation, form, layout, real, real_ord, limits(…)"
                             ),
                         ));
                     }
@@ -260,12 +290,23 @@ pub fn generate(
             )
         }
     })?;
-    let Some(claim_lit) = &args.claim else {
-        return Err(syn::Error::new(
-            Span::call_site(),
-            "missing `claim = \"(A.38)\"`: the label of the verified claim to build from",
-        )
-        .into());
+    let claim_lit = match (&args.claim, &args.branches) {
+        (Some(c), None) => Some(c),
+        (None, Some(_)) => None,
+        (Some(c), Some(_)) => {
+            return Err(syn::Error::new(
+                c.span(),
+                "give either `claim` or `branches`: a pivoting kernel is built from its branch claims alone",
+            )
+            .into());
+        }
+        (None, None) => {
+            return Err(syn::Error::new(
+                Span::call_site(),
+                "missing `claim = \"(A.38)\"`: the label of the verified claim to build from (or `branches = [\"(S.20)\", …]` for a pivoting kernel)",
+            )
+            .into());
+        }
     };
     let mut limits = Limits::default();
     for (k, v) in &args.limits {
@@ -273,17 +314,35 @@ pub fn generate(
         limits.set(&k.to_string(), value).map_err(|m| syn::Error::new(k.span(), m))?;
     }
     let form = match &args.form {
+        None if args.branches.is_some() => Form::Pivot,
         None => Form::Homogeneous,
         Some(f) => Form::parse(&f.value()).ok_or_else(|| {
             syn::Error::new(
                 f.span(),
                 format!(
-                    "unknown form \"{}\"; the forms are \"homogeneous\", \"unit\" and \"normalised\"",
+                    "unknown form \"{}\"; the forms are \"homogeneous\", \"unit\", \"normalised\" and \"pivot\"",
                     f.value()
                 ),
             )
         })?,
     };
+    match (&args.form, form == Form::Pivot, args.branches.is_some()) {
+        (Some(f), true, false) => {
+            return Err(syn::Error::new(
+                f.span(),
+                "form \"pivot\" chooses between branch claims: give them as `branches = [\"(S.20)\", \"(S.21)\", \"(S.22)\", \"(S.23)\"]` instead of `claim`",
+            )
+            .into());
+        }
+        (Some(f), false, true) => {
+            return Err(syn::Error::new(
+                f.span(),
+                format!("`branches` builds a pivoting kernel: its form is \"pivot\", not \"{}\"", f.value()),
+            )
+            .into());
+        }
+        _ => {}
+    }
 
     // The derivation.
     let (name, source, track) = match &args.derivation {
@@ -300,14 +359,15 @@ pub fn generate(
             (rel.display().to_string(), text, Some(path))
         }
     };
-    let err_at =
-        |span: Span, msg: String| KernelError { error: syn::Error::new(span, msg), track: track.clone() };
-    // On stable Rust a span cannot be joined: `new_spanned` marks the first to the last token.
-    let err_on = |tokens: &dyn ToTokens, msg: String| KernelError {
-        error: syn::Error::new_spanned(tokens.to_token_stream(), msg),
-        track: track.clone(),
+    let errs = Errs { track: track.clone() };
+    let err_at = |span: Span, msg: String| errs.at(span, msg);
+    let err_on = |tokens: &dyn ToTokens, msg: String| errs.on(tokens, msg);
+    let derivation_span = match (&args.derivation, claim_lit, &args.branches) {
+        (Some(d), _, _) => d.span(),
+        (None, Some(c), _) => c.span(),
+        (None, None, Some((key, _))) => key.span(),
+        (None, None, None) => Span::call_site(),
     };
-    let derivation_span = args.derivation.as_ref().map_or(claim_lit.span(), |d| d.span());
 
     let shared = cached_replay(&name, &source, &limits);
     let mut r = shared.borrow_mut();
@@ -332,162 +392,22 @@ pub fn generate(
         ));
     }
 
-    // The claim.
-    let label = claim_lit.value().trim().trim_start_matches('(').trim_end_matches(')').to_string();
-    let Some(item_ix) = r.items.iter().position(|i| i.label.as_deref() == Some(label.as_str())) else {
-        let mut labels: Vec<String> = r.items.iter().filter_map(|i| i.label.clone()).collect();
-        labels.dedup();
-        let close: Vec<String> = labels
-            .iter()
-            .filter(|l| l.split('.').next() == label.split('.').next())
-            .take(6)
-            .map(|l| format!("({l})"))
-            .collect();
-        return Err(err_at(
-            claim_lit.span(),
-            format!(
-                "`{}` has no claim labelled ({label}){}",
-                name,
-                if close.is_empty() {
-                    String::new()
-                } else {
-                    format!("; labels there include {}", close.join(", "))
-                }
-            ),
-        ));
-    };
-    let it = &r.items[item_ix];
-    let Some(link) = it.links.first() else {
-        return Err(err_at(
-            claim_lit.span(),
-            format!("({label}) in `{name}` states no equation to build from"),
-        ));
-    };
-    if let Some(bad) = it.links.iter().find(|l| !l.verdict.holds()) {
-        let detail = match &bad.verdict {
-            Verdict::Fails(f) => format!(
-                "{}: lhs − rhs = {}; counterexample {}",
-                f.entry,
-                show(&f.residual, PolyStyle::Unicode, &r.vars),
-                crate::replay::show_point(&f.point, &r.vars)
-            ),
-            Verdict::Undecided(why) => why.clone(),
-            _ => String::new(),
-        };
-        let (line, _) = bad.lhs_span.line_col(&r.source);
-        return Err(err_at(
-            claim_lit.span(),
-            format!(
-                "({label}) does not hold ({name}:{line}), so no kernel is generated: {} — {detail}",
-                verdict_word(&bad.verdict)
-            ),
-        ));
+    if let (Some((key, lits)), None) = (&args.branches, claim_lit) {
+        let ctx = pivot::Context { args: &args, key, lits, func: &func, name: &name, errs: &errs };
+        return pivot::generate(&ctx, &mut r);
     }
-    let claim_verdict = link.verdict.clone();
-    let lhs_text = r.text(link.lhs_span).to_string();
-    let lhs_node = link.nodes.map(|(l, _)| l);
-    let Some((value, _)) = link.values.clone() else {
-        return Err(err_at(claim_lit.span(), format!("({label}) has no value to build from")));
+    let Some(claim_lit) = claim_lit else {
+        return Err(err_at(Span::call_site(), "missing `claim`".to_string()));
     };
+
+    // The claim.
+    let Claim { label, verdict: claim_verdict, lhs_text, lhs_node, lhs: value, .. } =
+        find_claim(&r, claim_lit, &name, &errs)?;
 
     // Inputs from the signature.
     let sig = &func.sig;
-    let mut inputs: Vec<Input> = Vec::new();
-    let mut element: Option<syn::Type> = None;
-    for arg in &sig.inputs {
-        let syn::FnArg::Typed(pt) = arg else {
-            return Err(err_on(arg, "a kernel is a free function: no `self`".to_string()));
-        };
-        let syn::Pat::Ident(pi) = &*pt.pat else {
-            return Err(err_at(
-                pt.pat.span(),
-                "parameters must be plain names of objects of the derivation".to_string(),
-            ));
-        };
-        let (n, elem) = array_of(&pt.ty).ok_or_else(|| {
-            err_on(
-                &pt.ty,
-                "parameter types are `[T; 4]` (a quaternion), `[T; 3]` (a vector) or `T` (a scalar)"
-                    .to_string(),
-            )
-        })?;
-        match &element {
-            None => element = Some(elem.clone()),
-            Some(e) if e.to_token_stream().to_string() != elem.to_token_stream().to_string() => {
-                return Err(err_on(
-                    &pt.ty,
-                    "all parameters and the result must have one element type".to_string(),
-                ));
-            }
-            _ => {}
-        }
-        if inputs.iter().any(|i| i.ident == pi.ident) {
-            return Err(err_on(&pi.ident, format!("`{}` is a parameter twice", pi.ident)));
-        }
-        // A derivation name that is not a Rust identifier (`x'`) is written as `emit` spells it (`xp`).
-        let mut pname = pi.ident.to_string();
-        if r.symbols_of(&pname).is_none() {
-            if let Some(n) = r.names().into_iter().find(|n| emit::input_ident(n) == pi.ident) {
-                pname = n;
-            }
-        }
-        let vars = r.symbols_of(&pname).ok_or_else(|| {
-            err_at(
-                pi.ident.span(),
-                format!("`{pname}` is not an object of `{name}` made of distinct symbols (such as q = (q0, ⟨q1 q2 q3⟩))"),
-            )
-        })?;
-        let shape = match vars.len() {
-            1 => Shape::Scalar,
-            3 => Shape::Vector,
-            4 => Shape::Quaternion,
-            _ => return Err(err_at(pi.ident.span(), format!("`{pname}` has {} components", vars.len()))),
-        };
-        let expected = shape.len();
-        if n.unwrap_or(1) != expected {
-            return Err(err_on(
-                &pt.ty,
-                format!(
-                    "`{pname}` is {} of the derivation, so its type is {}",
-                    shape.article(),
-                    if expected == 1 { "`T`".to_string() } else { format!("`[T; {expected}]`") }
-                ),
-            ));
-        }
-        inputs.push(Input { ident: pi.ident.clone(), vars, shape });
-    }
-    let ret = match &sig.output {
-        syn::ReturnType::Type(_, t) => (**t).clone(),
-        syn::ReturnType::Default => {
-            return Err(err_on(
-                sig,
-                "the kernel returns its result: add `-> [[T; 3]; 3]` or the like".to_string(),
-            ));
-        }
-    };
-    let element = match element {
-        Some(e) => e,
-        None => {
-            return Err(KernelError {
-                error: syn::Error::new(sig.paren_token.span.join(), "a kernel takes at least one parameter"),
-                track: track.clone(),
-            });
-        }
-    };
-    if let Some((_, elem)) = array_of(&ret) {
-        let inner = array_of(&elem).map_or(elem.clone(), |(_, e)| e);
-        let leaf = array_of(&inner).map_or(inner.clone(), |(_, e)| e);
-        if leaf.to_token_stream().to_string() != element.to_token_stream().to_string() {
-            return Err(err_on(
-                &leaf,
-                format!(
-                    "all parameters and the result must have one element type: the parameters are `{}`",
-                    element.to_token_stream()
-                ),
-            ));
-        }
-    }
-    let scalar = scalar_kind(&element, sig, args.real.clone()).map_err(|m| err_on(&element, m))?;
+    let Signature { inputs, element, ret } = signature(&mut r, &func, &name, &errs)?;
+    let scalar = scalar_kind(&element, sig, args.real.clone(), None).map_err(|m| err_on(&element, m))?;
 
     // The form.
     let bounds = Bounds { max_degree: limits.max_degree.min(255), max_terms: limits.max_terms };
@@ -543,6 +463,9 @@ pub fn generate(
                 }
             }
             (unit, h)
+        }
+        Form::Pivot => {
+            return Err(err_at(form_span, "internal error: a pivoting kernel without branches".to_string()));
         }
         Form::Normalised => {
             let Some(q) = quat else {
@@ -604,19 +527,7 @@ pub fn generate(
     let ops = slp.op_count();
 
     // Tokens.
-    let locals: Vec<syn::Ident> = named.iter().map(|(_, n)| emit::input_ident(n)).collect();
-    let mut k = 0;
-    let mut bind = Vec::new();
-    for inp in &inputs {
-        let id = &inp.ident;
-        let names = &locals[k..k + inp.vars.len()];
-        k += inp.vars.len();
-        bind.push(if inp.shape == Shape::Scalar {
-            quote!(let #(#names)* = #id;)
-        } else {
-            quote!(let [#(#names),*] = #id;)
-        });
-    }
+    let (locals, bind) = bindings(&inputs, &named);
     let body = emit::body(&slp, &locals, &scalar, &output);
     let docs = doc_lines(&DocFacts {
         derivation: &name,
@@ -648,6 +559,240 @@ pub fn generate(
     Ok(Kernel { name: sig.ident.to_string(), item, ops, form, claim: label, derivation: name, hypotheses })
 }
 
+/// A claim that holds, as the kernel builds from it: its first link.
+struct Claim {
+    label: String,
+    verdict: Verdict,
+    lhs_text: String,
+    rhs_text: String,
+    lhs_node: Option<crate::typed::Id>,
+    lhs: Rc<Value>,
+    rhs: Rc<Value>,
+}
+
+/// Finds the claim a literal such as `"(A.38)"` names, and checks that every link of it holds;
+/// otherwise an error on the literal that names the verdict and the failing entry.
+fn find_claim(r: &Replay, lit: &syn::LitStr, name: &str, errs: &Errs) -> Result<Claim, KernelError> {
+    let label = lit.value().trim().trim_start_matches('(').trim_end_matches(')').to_string();
+    let Some(item_ix) = r.items.iter().position(|i| i.label.as_deref() == Some(label.as_str())) else {
+        let mut labels: Vec<String> = r.items.iter().filter_map(|i| i.label.clone()).collect();
+        labels.dedup();
+        let close: Vec<String> = labels
+            .iter()
+            .filter(|l| l.split('.').next() == label.split('.').next())
+            .take(6)
+            .map(|l| format!("({l})"))
+            .collect();
+        return Err(errs.at(
+            lit.span(),
+            format!(
+                "`{}` has no claim labelled ({label}){}",
+                name,
+                if close.is_empty() {
+                    String::new()
+                } else {
+                    format!("; labels there include {}", close.join(", "))
+                }
+            ),
+        ));
+    };
+    let it = &r.items[item_ix];
+    let Some(link) = it.links.first() else {
+        return Err(errs.at(
+            lit.span(),
+            format!("({label}) in `{name}` states no equation to build from"),
+        ));
+    };
+    if let Some(bad) = it.links.iter().find(|l| !l.verdict.holds()) {
+        let detail = match &bad.verdict {
+            Verdict::Fails(f) => format!(
+                "{}: lhs − rhs = {}; counterexample {}",
+                f.entry,
+                show(&f.residual, PolyStyle::Unicode, &r.vars),
+                crate::replay::show_point(&f.point, &r.vars)
+            ),
+            Verdict::Undecided(why) => why.clone(),
+            _ => String::new(),
+        };
+        let (line, _) = bad.lhs_span.line_col(&r.source);
+        return Err(errs.at(
+            lit.span(),
+            format!(
+                "({label}) does not hold ({name}:{line}), so no kernel is generated: {} — {detail}",
+                verdict_word(&bad.verdict)
+            ),
+        ));
+    }
+    let verdict = link.verdict.clone();
+    let lhs_text = r.text(link.lhs_span).to_string();
+    let rhs_text = r.text(link.rhs_span).to_string();
+    let lhs_node = link.nodes.map(|(l, _)| l);
+    let Some((lhs, rhs)) = link.values.clone() else {
+        return Err(errs.at(lit.span(), format!("({label}) has no value to build from")));
+    };
+    Ok(Claim { label, verdict, lhs_text, rhs_text, lhs_node, lhs, rhs })
+}
+
+/// The parameters and the result type of a kernel's signature, bound to the derivation's objects.
+struct Signature {
+    inputs: Vec<Input>,
+    /// The scalar type of every parameter and of the result.
+    element: syn::Type,
+    ret: syn::Type,
+}
+
+/// Where errors go: a span of the user's tokens, and the derivation file to watch.
+struct Errs {
+    track: Option<PathBuf>,
+}
+
+impl Errs {
+    fn at(&self, span: Span, msg: String) -> KernelError {
+        KernelError { error: syn::Error::new(span, msg), track: self.track.clone() }
+    }
+
+    /// On stable Rust a span cannot be joined: `new_spanned` marks the first to the last token.
+    fn on(&self, tokens: &dyn ToTokens, msg: String) -> KernelError {
+        KernelError { error: syn::Error::new_spanned(tokens.to_token_stream(), msg), track: self.track.clone() }
+    }
+}
+
+/// Reads the signature: each parameter is an object of the derivation made of distinct symbols
+/// (a scalar `T`, a vector `[T; 3]`, a quaternion `[T; 4]` or a matrix `[[T; 3]; 3]` of rows).
+fn signature(r: &mut Replay, func: &syn::ForeignItemFn, name: &str, errs: &Errs) -> Result<Signature, KernelError> {
+    let sig = &func.sig;
+    let mut inputs: Vec<Input> = Vec::new();
+    let mut element: Option<syn::Type> = None;
+    for arg in &sig.inputs {
+        let syn::FnArg::Typed(pt) = arg else {
+            return Err(errs.on(arg, "a kernel is a free function: no `self`".to_string()));
+        };
+        let syn::Pat::Ident(pi) = &*pt.pat else {
+            return Err(errs.at(
+                pt.pat.span(),
+                "parameters must be plain names of objects of the derivation".to_string(),
+            ));
+        };
+        let (n, elem) = param_type(&pt.ty).ok_or_else(|| {
+            errs.on(
+                &pt.ty,
+                "parameter types are `[T; 4]` (a quaternion), `[T; 3]` (a vector), `[[T; 3]; 3]` (a matrix, rows) or `T` (a scalar)"
+                    .to_string(),
+            )
+        })?;
+        match &element {
+            None => element = Some(elem.clone()),
+            Some(e) if e.to_token_stream().to_string() != elem.to_token_stream().to_string() => {
+                return Err(errs.on(
+                    &pt.ty,
+                    "all parameters and the result must have one element type".to_string(),
+                ));
+            }
+            _ => {}
+        }
+        if inputs.iter().any(|i| i.ident == pi.ident) {
+            return Err(errs.on(&pi.ident, format!("`{}` is a parameter twice", pi.ident)));
+        }
+        // A derivation name that is not a Rust identifier (`x'`) is written as `emit` spells it (`xp`).
+        let mut pname = pi.ident.to_string();
+        if r.symbols_of(&pname).is_none() {
+            if let Some(n) = r.names().into_iter().find(|n| emit::input_ident(n) == pi.ident) {
+                pname = n;
+            } else {
+                // Rust parameters are snake case, matrices are capitals in print: `m` binds `M`
+                // when the file has no `m` and exactly one name that lowercases to it.
+                let lower: Vec<String> = r
+                    .names()
+                    .into_iter()
+                    .filter(|n| emit::input_ident(n).to_string().to_lowercase() == pname)
+                    .collect();
+                if let [n] = lower.as_slice() {
+                    pname = n.clone();
+                }
+            }
+        }
+        let vars = r.symbols_of(&pname).ok_or_else(|| {
+            errs.at(
+                pi.ident.span(),
+                format!("`{pname}` is not an object of `{name}` made of distinct symbols (such as q = (q0, ⟨q1 q2 q3⟩))"),
+            )
+        })?;
+        let shape = match vars.len() {
+            1 => Shape::Scalar,
+            3 => Shape::Vector,
+            4 => Shape::Quaternion,
+            9 => Shape::Matrix,
+            _ => return Err(errs.at(pi.ident.span(), format!("`{pname}` has {} components", vars.len()))),
+        };
+        let (want, written) = match shape {
+            Shape::Scalar => (ParamType::Scalar, "`T`".to_string()),
+            Shape::Matrix => (ParamType::Rows, "`[[T; 3]; 3]` (rows)".to_string()),
+            s => (ParamType::Array(s.len()), format!("`[T; {}]`", s.len())),
+        };
+        if n != want {
+            return Err(errs.on(
+                &pt.ty,
+                format!("`{pname}` is {} of the derivation, so its type is {written}", shape.article()),
+            ));
+        }
+        inputs.push(Input { ident: pi.ident.clone(), vars, shape });
+    }
+    let ret = match &sig.output {
+        syn::ReturnType::Type(_, t) => (**t).clone(),
+        syn::ReturnType::Default => {
+            return Err(errs.on(
+                sig,
+                "the kernel returns its result: add `-> [[T; 3]; 3]` or the like".to_string(),
+            ));
+        }
+    };
+    let element = match element {
+        Some(e) => e,
+        None => {
+            return Err(KernelError {
+                error: syn::Error::new(sig.paren_token.span.join(), "a kernel takes at least one parameter"),
+                track: errs.track.clone(),
+            });
+        }
+    };
+    if let Some((_, elem)) = array_of(&ret) {
+        let inner = array_of(&elem).map_or(elem.clone(), |(_, e)| e);
+        let leaf = array_of(&inner).map_or(inner.clone(), |(_, e)| e);
+        if leaf.to_token_stream().to_string() != element.to_token_stream().to_string() {
+            return Err(errs.on(
+                &leaf,
+                format!(
+                    "all parameters and the result must have one element type: the parameters are `{}`",
+                    element.to_token_stream()
+                ),
+            ));
+        }
+    }
+    Ok(Signature { inputs, element, ret })
+}
+
+/// Local names for the inputs' symbols, and the statements that bind them from the parameters:
+/// `let [q0, q1, q2, q3] = q;`, `let [[r11, r12, r13], [r21, …], […]] = m;`, `let s = s;`.
+fn bindings(inputs: &[Input], named: &[(Var, String)]) -> (Vec<syn::Ident>, Vec<TokenStream>) {
+    let locals: Vec<syn::Ident> = named.iter().map(|(_, n)| emit::input_ident(n)).collect();
+    let mut k = 0;
+    let mut bind = Vec::new();
+    for inp in inputs {
+        let id = &inp.ident;
+        let names = &locals[k..k + inp.vars.len()];
+        k += inp.vars.len();
+        bind.push(match inp.shape {
+            Shape::Scalar => quote!(let #(#names)* = #id;),
+            Shape::Matrix => {
+                let rows = names.chunks(3).map(|row| quote!([#(#row),*]));
+                quote!(let [#(#rows),*] = #id;)
+            }
+            _ => quote!(let [#(#names),*] = #id;),
+        });
+    }
+    (locals, bind)
+}
+
 /// `lhs = rhs` under the given hypotheses only.
 fn check_pair(r: &Replay, hyps: &[usize], lhs: &Value, rhs: &Value, bounds: Bounds) -> Verdict {
     let mut checker =
@@ -658,6 +803,26 @@ fn check_pair(r: &Replay, hyps: &[usize], lhs: &Value, rhs: &Value, bounds: Boun
     match lhs.residual(rhs, bounds) {
         Ok(res) => checker.check(lhs, rhs, &res),
         Err(e) => Verdict::Undecided(format!("{e:?}")),
+    }
+}
+
+/// How a parameter is typed: `T`, `[T; n]`, or `[[T; 3]; 3]` (a matrix as rows).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum ParamType {
+    Scalar,
+    Array(usize),
+    Rows,
+}
+
+/// A parameter's type and its element type; `None` for a type no parameter can have.
+fn param_type(ty: &syn::Type) -> Option<(ParamType, syn::Type)> {
+    match array_of(ty)? {
+        (None, t) => Some((ParamType::Scalar, t)),
+        (Some(n), inner) => match array_of(&inner)? {
+            (None, t) => Some((ParamType::Array(n), t)),
+            (Some(3), t) if n == 3 && matches!(array_of(&t), Some((None, _))) => Some((ParamType::Rows, t)),
+            _ => None,
+        },
     }
 }
 
@@ -676,7 +841,14 @@ fn array_of(ty: &syn::Type) -> Option<(Option<usize>, syn::Type)> {
     }
 }
 
-fn scalar_kind(elem: &syn::Type, sig: &syn::Signature, real: Option<syn::Path>) -> Result<Scalar, String> {
+/// The element type as emitted. A generic `T` must carry the bound `bound` (by default the
+/// constant-conversion trait `real`, itself `::versor::Real` by default).
+fn scalar_kind(
+    elem: &syn::Type,
+    sig: &syn::Signature,
+    real: Option<syn::Path>,
+    bound: Option<syn::Path>,
+) -> Result<Scalar, String> {
     let syn::Type::Path(p) = elem else {
         return Err("the element type must be f32, f64 or a type parameter".into());
     };
@@ -690,7 +862,8 @@ fn scalar_kind(elem: &syn::Type, sig: &syn::Signature, real: Option<syn::Path>) 
         return Err(format!("`{id}` is neither f32, f64 nor a type parameter of the function"));
     };
     let real: syn::Path = real.unwrap_or_else(|| syn::parse_quote!(::versor::Real));
-    let wanted = real.segments.last().map(|s| s.ident.to_string()).unwrap_or_default();
+    let bound = bound.unwrap_or_else(|| real.clone());
+    let wanted = bound.segments.last().map(|s| s.ident.to_string()).unwrap_or_default();
     // The bound may be written in the parameter list or in a where clause.
     let mut bounds: Vec<&syn::TypeParamBound> = param.bounds.iter().collect();
     if let Some(w) = &sig.generics.where_clause {
@@ -708,8 +881,9 @@ fn scalar_kind(elem: &syn::Type, sig: &syn::Signature, real: Option<syn::Path>) 
     });
     if !bounded {
         return Err(format!(
-            "generic kernels need the bound `{id}: {}` (it supplies the arithmetic and the constants)",
-            real.to_token_stream().to_string().replace(' ', "")
+            "generic kernels need the bound `{id}: {}` (it supplies the arithmetic{})",
+            bound.to_token_stream().to_string().replace(' ', ""),
+            if bound.to_token_stream().to_string() == real.to_token_stream().to_string() { " and the constants" } else { ", the constants, sqrt and comparisons" }
         ));
     }
     Ok(Scalar::Generic { ty: id.clone(), real })
@@ -771,6 +945,16 @@ fn output_kind(
 
 /// Evaluates the program over exact rational functions and compares with the entries.
 fn verify_program(slp: &Slp, inputs: &[(Var, String)], entries: &Value) -> Result<(), String> {
+    verify_outputs(slp, inputs, &entries.num, &entries.den)
+        .map_err(|k| format!("the generated program differs from the verified {}", entries.shape.entry_name(k)))
+}
+
+/// Evaluates the program over exact rational functions: output `k` must be `num[k] / den`;
+/// otherwise the first `k` that differs.
+fn verify_outputs(slp: &Slp, inputs: &[(Var, String)], num: &[Poly], den: &Poly) -> Result<(), usize> {
+    if slp.outputs.len() != num.len() {
+        return Err(slp.outputs.len().min(num.len()));
+    }
     let mut vals: Vec<(Poly, Poly)> = Vec::with_capacity(slp.nodes().len());
     for n in slp.nodes() {
         let get = |id: crate::codegen::slp::NodeId| vals[id.0 as usize].clone();
@@ -800,11 +984,8 @@ fn verify_program(slp: &Slp, inputs: &[(Var, String)], entries: &Value) -> Resul
     }
     for (k, o) in slp.outputs.iter().enumerate() {
         let (n, d) = &vals[o.0 as usize];
-        if n.mul(&entries.den) != entries.num[k].mul(d) {
-            return Err(format!(
-                "the generated program differs from the verified {}",
-                entries.shape.entry_name(k)
-            ));
+        if n.mul(den) != num[k].mul(d) {
+            return Err(k);
         }
     }
     Ok(())
@@ -824,6 +1005,20 @@ struct DocFacts<'a> {
     ops: OpCount,
     /// The program follows the claim's left side as written rather than its expansion.
     written: bool,
+}
+
+/// The doc line of one parameter: its symbols, in the order the parameter holds them.
+fn input_doc(inp: &Input, r: &Replay) -> String {
+    let comps: Vec<&str> = inp.vars.iter().map(|v| r.var_name(*v)).collect();
+    let (list, note) = match inp.shape {
+        Shape::Matrix => (
+            comps.chunks(3).map(|row| format!("[{}]", row.join(", "))).collect::<Vec<_>>().join(", "),
+            format!(", rows: `{}[i][j]` is entry (i+1, j+1)", inp.ident),
+        ),
+        Shape::Quaternion => (comps.join(", "), ", scalar first; products are Hamilton's".to_string()),
+        _ => (comps.join(", "), String::new()),
+    };
+    format!(" Input `{}`: [{list}] ({}{note}).", inp.ident, inp.shape)
 }
 
 /// The generated doc comment: what it computes, from what it was verified, its conventions.
@@ -850,6 +1045,7 @@ fn doc_lines(f: &DocFacts) -> Vec<String> {
             if f.hypotheses.len() == 1 { "s" } else { "" }
         ),
         Form::Normalised => format!("`{}` of ({}) divided by |q|²: defined for q ≠ 0", f.lhs, f.label),
+        Form::Pivot => format!("`{}` of ({})", f.lhs, f.label),
     };
     d.push(format!(" Generated by versor: computes {what}."));
     d.push(String::new());
@@ -866,14 +1062,7 @@ fn doc_lines(f: &DocFacts) -> Vec<String> {
         }
     ));
     for inp in f.inputs {
-        let comps: Vec<&str> = inp.vars.iter().map(|v| f.r.var_name(*v)).collect();
-        d.push(format!(
-            " Input `{}`: [{}] ({}{}).",
-            inp.ident,
-            comps.join(", "),
-            inp.shape,
-            if inp.shape == Shape::Quaternion { ", scalar first; products are Hamilton's" } else { "" }
-        ));
+        d.push(input_doc(inp, f.r));
     }
     let layout = match (f.output, f.shape) {
         (Output::Rows, _) => "rows: `m[i][j]` is entry (i+1, j+1)".to_string(),

@@ -54,7 +54,8 @@ pub fn input_ident(name: &str) -> Ident {
     format_ident!("{}", s)
 }
 
-fn constant(c: &Rational, scalar: &Scalar) -> TokenStream {
+/// A constant as the element type writes it: `0.5f32`, or `<T as Real>::constant(1, 2)`.
+pub fn constant(c: &Rational, scalar: &Scalar) -> TokenStream {
     match scalar {
         Scalar::Float(ty) => {
             let v = c.to_f64();
@@ -74,26 +75,28 @@ fn constant(c: &Rational, scalar: &Scalar) -> TokenStream {
     }
 }
 
-/// The function body: bindings of the inputs (done by the caller), one `let` per operation, and
-/// the output expression.
-pub fn body(slp: &Slp, inputs: &[Ident], scalar: &Scalar, output: &Output) -> TokenStream {
-    let live = slp.live();
-    let mut stmts = Vec::new();
-    let name = |id: NodeId| -> TokenStream {
-        match slp.node(id) {
-            SNode::Input(i) => {
-                let n = &inputs[*i];
-                quote!(#n)
-            }
-            SNode::Const(c) => constant(c, scalar),
-            _ => {
-                let t = format_ident!("t{}", id.0);
-                quote!(#t)
-            }
+/// How a node is referred to: an input's local name, a constant, or its `t{id}` temporary.
+pub fn operand(slp: &Slp, id: NodeId, inputs: &[Ident], scalar: &Scalar) -> TokenStream {
+    match slp.node(id) {
+        SNode::Input(i) => {
+            let n = &inputs[*i];
+            quote!(#n)
         }
-    };
+        SNode::Const(c) => constant(c, scalar),
+        _ => {
+            let t = format_ident!("t{}", id.0);
+            quote!(#t)
+        }
+    }
+}
+
+/// One `let t{i} = a op b;` per operation node selected by `mask`, in node order (operands
+/// before their uses), so a caller can emit a program in parts: `let t4 = r22 + r33; …`.
+pub fn statements(slp: &Slp, inputs: &[Ident], scalar: &Scalar, mask: &[bool]) -> Vec<TokenStream> {
+    let name = |id: NodeId| operand(slp, id, inputs, scalar);
+    let mut stmts = Vec::new();
     for (i, n) in slp.nodes().iter().enumerate() {
-        if !live[i] {
+        if !mask[i] {
             continue;
         }
         let t = format_ident!("t{}", i);
@@ -122,7 +125,14 @@ pub fn body(slp: &Slp, inputs: &[Ident], scalar: &Scalar, output: &Output) -> To
         };
         stmts.push(quote!(let #t = #e;));
     }
-    let outs: Vec<TokenStream> = slp.outputs.iter().map(|&o| name(o)).collect();
+    stmts
+}
+
+/// The function body: bindings of the inputs (done by the caller), one `let` per operation, and
+/// the output expression.
+pub fn body(slp: &Slp, inputs: &[Ident], scalar: &Scalar, output: &Output) -> TokenStream {
+    let stmts = statements(slp, inputs, scalar, &slp.live());
+    let outs: Vec<TokenStream> = slp.outputs.iter().map(|&o| operand(slp, o, inputs, scalar)).collect();
     let result = match output {
         Output::Scalar => outs[0].clone(),
         Output::Flat(order) => {

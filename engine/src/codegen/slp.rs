@@ -38,11 +38,27 @@ pub struct OpCount {
     pub add_sub: usize,
     pub neg: usize,
     pub div: usize,
+    /// Square roots (pivoting kernels only: not part of a straight-line program).
+    pub sqrt: usize,
+    /// Comparisons (pivoting kernels only).
+    pub cmp: usize,
 }
 
 impl OpCount {
     pub fn total(&self) -> usize {
-        self.mul + self.add_sub + self.neg + self.div
+        self.mul + self.add_sub + self.neg + self.div + self.sqrt + self.cmp
+    }
+
+    /// The operations of both.
+    pub fn plus(&self, o: &OpCount) -> OpCount {
+        OpCount {
+            mul: self.mul + o.mul,
+            add_sub: self.add_sub + o.add_sub,
+            neg: self.neg + o.neg,
+            div: self.div + o.div,
+            sqrt: self.sqrt + o.sqrt,
+            cmp: self.cmp + o.cmp,
+        }
     }
 }
 
@@ -54,6 +70,12 @@ impl fmt::Display for OpCount {
         }
         if self.div > 0 {
             write!(f, ", {} div", self.div)?;
+        }
+        if self.sqrt > 0 {
+            write!(f, ", {} sqrt", self.sqrt)?;
+        }
+        if self.cmp > 0 {
+            write!(f, ", {} cmp", self.cmp)?;
         }
         Ok(())
     }
@@ -111,8 +133,13 @@ impl Slp {
 
     /// Which nodes the outputs need (inputs and constants included).
     pub fn live(&self) -> Vec<bool> {
+        self.live_from(&self.outputs)
+    }
+
+    /// Which nodes the given roots need (inputs and constants included).
+    pub fn live_from(&self, roots: &[NodeId]) -> Vec<bool> {
         let mut live = vec![false; self.nodes.len()];
-        let mut stack: Vec<NodeId> = self.outputs.clone();
+        let mut stack: Vec<NodeId> = roots.to_vec();
         while let Some(id) = stack.pop() {
             let i = id.0 as usize;
             if live[i] {
@@ -132,8 +159,13 @@ impl Slp {
     }
 
     pub fn op_count(&self) -> OpCount {
+        self.op_count_of(&self.live())
+    }
+
+    /// The operations among the nodes `mask` selects.
+    pub fn op_count_of(&self, mask: &[bool]) -> OpCount {
         let mut c = OpCount::default();
-        for (n, live) in self.nodes.iter().zip(self.live()) {
+        for (n, &live) in self.nodes.iter().zip(mask) {
             if !live {
                 continue;
             }
