@@ -8,7 +8,8 @@ use std::vec::Vec;
 use versor_engine::report::markdown::{self, KernelSummary, Options};
 use versor_engine::{Limits, replay};
 
-/// The source of the crate's kernels, so the document lists exactly what the macro generates.
+/// The source of the crate's kernels (from the annex and from shepperd.versor), so the document
+/// lists exactly what the macro generates.
 pub const KERNELS_RS: &str = include_str!("kernels.rs");
 /// The vector-rotation kernels, built from `engine/derivations/conventions/rotate-vector.versor`.
 pub const ROTATE_RS: &str = include_str!("rotate.rs");
@@ -16,7 +17,8 @@ pub const ROTATE_RS: &str = include_str!("rotate.rs");
 /// Every file of this crate that declares kernels, with the directory its derivation paths are
 /// relative to (the crate's manifest directory, as for the macro).
 pub fn kernel_sources() -> [(&'static str, Option<&'static std::path::Path>); 2] {
-    [(KERNELS_RS, None), (ROTATE_RS, Some(std::path::Path::new(env!("CARGO_MANIFEST_DIR"))))]
+    let dir = Some(std::path::Path::new(env!("CARGO_MANIFEST_DIR")));
+    [(KERNELS_RS, dir), (ROTATE_RS, dir)]
 }
 
 /// The command that regenerates `docs/derivation.md`.

@@ -84,6 +84,50 @@ impl<T: simba::simd::SimdRealField + Copy> Real for T {
     }
 }
 
+/// What pivoting kernels ([`kernels::quaternion_from_rotation`]) need beyond [`Real`]:
+/// comparisons, to choose the largest pivot, and the square root. Implemented for every `Copy`
+/// nalgebra [`RealField`] (`f32`, `f64`): comparison is `PartialOrd` (a NaN compares false, so it
+/// picks some branch and never panics) and `sqrt` is the IEEE square root (libm's, which uses the
+/// hardware instruction where there is one).
+pub trait RealOrd: Real + PartialOrd {
+    /// The square root; NaN for negative input.
+    fn sqrt(self) -> Self;
+}
+
+impl<T: RealField + Copy> RealOrd for T {
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        <T as nalgebra::ComplexField>::sqrt(self)
+    }
+}
+
+/// The unit quaternion of a rotation matrix by Shepperd's method (the verified pivoting kernel
+/// [`kernels::quaternion_from_rotation`]), exact up to rounding also at 180° turns and on the
+/// diagonal matrices. Of the two quaternions ±q of the rotation it returns the one whose pivot —
+/// a component of largest magnitude, up to rounding — is positive. The result is not
+/// renormalised: for a rotation matrix its norm is 1 up to rounding, as for nalgebra's
+/// `from_rotation_matrix`.
+#[inline]
+pub fn quaternion_from_rotation<T: RealField + Copy>(r: &Rotation3<T>) -> UnitQuaternion<T> {
+    UnitQuaternion::new_unchecked(quaternion_from_matrix(r.matrix()))
+}
+
+/// The quaternion the pivoting kernel returns for any 3×3 matrix `m`: for a rotation matrix,
+/// its unit quaternion (up to sign); for a matrix that is a rotation up to small errors, a
+/// quaternion close to the nearest one, of norm close to 1 (renormalise it if that matters).
+/// Non-finite entries give non-finite components; nothing panics.
+#[inline]
+pub fn quaternion_from_matrix<T: RealField + Copy>(m: &Matrix3<T>) -> Quaternion<T> {
+    let rows = [
+        [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+        [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+        [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+    ];
+    let [w, x, y, z] = kernels::quaternion_from_rotation(rows);
+    // nalgebra takes the scalar first here (and stores it last).
+    Quaternion::new(w, x, y, z)
+}
+
 /// The rotation matrix of a unit quaternion (the unit kernel; nalgebra's storage is read as
 /// `[i, j, k, w]`).
 #[inline]

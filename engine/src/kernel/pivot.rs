@@ -268,7 +268,14 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         let names = r.names();
         names.into_iter().find(|n| r.symbols_of(n).is_some_and(|v| v == q_vars))
     };
+    // A NaN propagates through + − × / and √, so it reaches the result when every branch's
+    // right side uses every input symbol (whichever branch a NaN comparison picks).
+    let nan_reaches = branches.iter().all(|b| {
+        let used: Vec<Var> = b.rhs.iter().flat_map(|p| p.vars()).collect();
+        input_vars.iter().all(|v| used.contains(v))
+    });
     let docs = doc_lines(&Docs {
+        nan_reaches,
         derivation: ctx.name,
         branches: &branches,
         q_vars: &q_vars,
@@ -313,6 +320,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
 }
 
 struct Docs<'a> {
+    nan_reaches: bool,
     derivation: &'a str,
     branches: &'a [Branch],
     q_vars: &'a [Var; 4],
@@ -370,9 +378,14 @@ fn doc_lines(f: &Docs) -> Vec<String> {
         d.push(format!(" The result is {q} (or its negative) where {} hold.", stated.join(" and ")));
     }
     d.push(String::new());
+    let least = f.total.checked_div(&Rational::new(4, 1).expect("4")).unwrap_or_else(|| f.total.clone());
     d.push(format!(
-        " Not polynomial, so argued from the verified identities rather than checked: the branch choice, the square root and the division. The largest pivot is at least {}/4 > 0, so √t_k and 1/√t_k are defined for every finite input; branch k returns its right side times 1/(2 √t_k), with entry k computed as √t_k / 2 > 0, which is 4 q_k q / (4 |q_k|) = ±q. Ties go to the lower k; a NaN input picks some branch and returns NaN in at least one entry; no input panics.",
-        f.total
+        " Not polynomial, so argued from the verified identities rather than checked: the branch choice, the square root and the division. The largest pivot is at least {least} > 0, so √t_k and 1/√t_k are defined for every finite input; branch k returns its right side times 1/(2 √t_k), with entry k computed as √t_k / 2 > 0, which is 4 q_k q / (4 |q_k|) = ±q. Ties go to the lower k; {} no input panics.",
+        if f.nan_reaches {
+            "a NaN entry picks some branch, and since every branch uses every input entry, it returns NaN in at least one component;"
+        } else {
+            "a NaN entry picks some branch, and may not reach the result (some branch does not use every input entry);"
+        }
     ));
     d.push(String::new());
     for inp in f.inputs {
