@@ -32,8 +32,8 @@ pub fn rotation_normalised<T: Real>(q: [T; 4]) -> [[T; 3]; 3];
 /// branch with the largest pivot, which is at least 1 for *every* input matrix (S.24), so it
 /// stays accurate at 180° turns and on diagonal matrices, where the trace-only formula fails.
 /// The returned quaternion has its pivot (a component of largest magnitude, up to rounding)
-/// positive. For a matrix that is a rotation
-/// only up to rounding the result is close to its quaternion, with norm close to 1.
+/// positive. For a matrix that is a rotation only up to rounding the result is close to its
+/// quaternion, with norm close to 1.
 #[crate::kernel(
     derivation = "../engine/derivations/conventions/shepperd.versor",
     branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"]

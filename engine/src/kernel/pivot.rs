@@ -380,7 +380,7 @@ fn doc_lines(f: &Docs) -> Vec<String> {
     d.push(String::new());
     let least = f.total.checked_div(&Rational::new(4, 1).expect("4")).unwrap_or_else(|| f.total.clone());
     d.push(format!(
-        " Not polynomial, so argued from the verified identities rather than checked: the branch choice, the square root and the division. The largest pivot is at least {least} > 0, so √t_k and 1/√t_k are defined for every finite input; branch k returns its right side times 1/(2 √t_k), with entry k computed as √t_k / 2 > 0, which is 4 q_k q / (4 |q_k|) = ±q. Ties go to the lower k; {} no input panics.",
+        " Not polynomial, so argued from the verified identities rather than checked: the branch choice, the square root and the division. The largest pivot is at least {least}, so √t_k and 1/√t_k are defined for every finite input; branch k returns its right side times 1/(2 √t_k), with entry k computed as √t_k / 2 > 0, which is 4 q_k q / (4 |q_k|) = ±q. Ties go to the lower k; {} no input panics.",
         if f.nan_reaches {
             "a NaN entry picks some branch, and since every branch uses every input entry, it returns NaN in at least one component;"
         } else {
@@ -392,7 +392,7 @@ fn doc_lines(f: &Docs) -> Vec<String> {
         d.push(input_doc(inp, r));
     }
     d.push(format!(" Output: [{}] (quaternion, in the order of {q}'s entries).", comps.join(", ")));
-    d.push(format!(" Cost: the pivots {}; then per branch:", f.common));
+    d.push(format!(" Cost: the pivots and the choice, {}; then per branch:", f.common));
     for (b, c) in f.branches.iter().zip(f.costs) {
         d.push(format!(" - ({}), pivot {}: {c};", b.claim.label, r.var_name(f.q_vars[b.k])));
     }
