@@ -17,6 +17,20 @@ use proc_macro::TokenStream;
 /// default: the embedded Annex A), `form = "homogeneous" | "unit" | "normalised"`,
 /// `layout = "row-major" | "column-major"` for `[T; 9]` results, `real = path::Trait` for the
 /// constant-conversion trait of generic kernels, `limits(name = N, …)`.
+///
+/// A pivoting kernel (form `"pivot"`) takes `branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"]`
+/// instead of `claim`: one verified claim `4 qk q = …` per component of a quaternion, evaluated
+/// on the largest pivot; a generic `T` is then bound by `versor::RealOrd` (or
+/// `real_ord = path::Trait`), which adds comparisons and `sqrt`.
+///
+/// ```text
+/// #[versor::kernel(derivation = "…/shepperd.versor", branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"])]
+/// pub fn quaternion_from_rotation<T: versor::RealOrd>(m: [[T; 3]; 3]) -> [T; 4];
+/// ```
+///
+/// Parameters are scalars `T`, vectors `[T; 3]`, quaternions `[T; 4]` and matrices `[[T; 3]; 3]`
+/// (rows), each named as the derivation names the object; a lower-case name binds an upper-case
+/// one (`m` binds `M`) when that is the only match.
 #[proc_macro_attribute]
 pub fn kernel(args: TokenStream, item: TokenStream) -> TokenStream {
     versor_engine::kernel::expand(args.into(), item.into()).into()

@@ -175,6 +175,12 @@ const VERDICTS: &[(&str, Spec)] = &[
             ("S.16", &[&[]]),
             ("S.17", &[&[]]),
             ("S.18", &[&[]]),
+            // The kernel's branches: the unit norm and M = R(q).
+            ("S.20", &[&["S.9", "S.19"]]),
+            ("S.21", &[&["S.9", "S.19"]]),
+            ("S.22", &[&["S.9", "S.19"]]),
+            ("S.23", &[&["S.9", "S.19"]]),
+            ("S.24", &[&[]]),
         ],
     ),
 ];
@@ -710,6 +716,8 @@ fn shepperd_identities_match_nalgebra() {
         |n, h| quat_inputs(&mut rng, n, h, "S.9"),
         |f, x| {
             let (q, v) = (&x.q, &x.v);
+            // M is nalgebra's matrix of q (homogeneous, so (S.19) holds for any q).
+            let m = hom(q);
             f.point(&[
                 ("q0", q.w),
                 ("q1", q.i),
@@ -718,6 +726,15 @@ fn shepperd_identities_match_nalgebra() {
                 ("v1", v.x),
                 ("v2", v.y),
                 ("v3", v.z),
+                ("r11", m[(0, 0)]),
+                ("r12", m[(0, 1)]),
+                ("r13", m[(0, 2)]),
+                ("r21", m[(1, 0)]),
+                ("r22", m[(1, 1)]),
+                ("r23", m[(1, 2)]),
+                ("r31", m[(2, 0)]),
+                ("r32", m[(2, 1)]),
+                ("r33", m[(2, 2)]),
             ])
         },
         |label, x| {
@@ -745,6 +762,27 @@ fn shepperd_identities_match_nalgebra() {
                 "S.16" => vec![back.w, back.j, back.k],
                 "S.17" => vec![back.w, back.i, back.k],
                 "S.18" => vec![back.w, back.i, back.j],
+                // The branches, from nalgebra's matrix entries (row i, column j).
+                "S.20" => vec![1.0 + m.trace(), e(3, 2) - e(2, 3), e(1, 3) - e(3, 1), e(2, 1) - e(1, 2)],
+                "S.21" => vec![
+                    e(3, 2) - e(2, 3),
+                    1.0 + e(1, 1) - e(2, 2) - e(3, 3),
+                    e(1, 2) + e(2, 1),
+                    e(1, 3) + e(3, 1),
+                ],
+                "S.22" => vec![
+                    e(1, 3) - e(3, 1),
+                    e(1, 2) + e(2, 1),
+                    1.0 - e(1, 1) + e(2, 2) - e(3, 3),
+                    e(2, 3) + e(3, 2),
+                ],
+                "S.23" => vec![
+                    e(2, 1) - e(1, 2),
+                    e(1, 3) + e(3, 1),
+                    e(2, 3) + e(3, 2),
+                    1.0 - e(1, 1) - e(2, 2) + e(3, 3),
+                ],
+                "S.24" => vec![4.0],
                 _ => panic!("shepperd.versor: no numeric check for ({label})"),
             }
         },

@@ -1,6 +1,6 @@
 // Every form of (A.38) from the embedded annex, for f32 and for a generic `T: versor::Real`, and
 // a column-major `[f64; 9]`; checked at q = (½, ½, ½, ½), the rotation by 120° about (1, 1, 1),
-// and at 2q, where the three forms differ.
+// and at 2q, where the three forms differ; and the pivoting matrix → quaternion kernel back.
 
 #[versor::kernel(claim = "(A.38)", form = "homogeneous")]
 fn homogeneous_f32(q: [f32; 4]) -> [[f32; 3]; 3];
@@ -22,6 +22,13 @@ fn normalised<T: versor::Real>(q: [T; 4]) -> [[T; 3]; 3];
 
 #[versor::kernel(claim = "(A.38)", form = "unit", layout = "column-major")]
 fn unit_columns(q: [f64; 4]) -> [f64; 9];
+
+// The pivoting matrix → quaternion kernel, for f32 (the trait for √ is named by path).
+#[versor::kernel(
+    derivation = "../../../../engine/derivations/conventions/shepperd.versor",
+    branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"]
+)]
+fn from_rotation_f32(m: [[f32; 3]; 3]) -> [f32; 4];
 
 /// `m` equals `k · want`, entry by entry.
 fn rows_are(m: [[f64; 3]; 3], k: f64, want: [[f64; 3]; 3]) -> bool {
@@ -63,4 +70,8 @@ fn main() {
     assert!(rows_are(widen(homogeneous_f32([1.0; 4])), 4.0, r));
     assert!(rows_are(widen(normalised_f32([1.0; 4])), 1.0, r));
     assert!(rows_are(widen(unit_f32([1.0; 4])), 1.0, unit_at_2q));
+
+    // Back from the matrix: q, with its pivot (all four are ½ here) positive.
+    let r32 = r.map(|row| row.map(|x| x as f32));
+    assert_eq!(from_rotation_f32(r32), q32);
 }
