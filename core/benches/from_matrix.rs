@@ -35,7 +35,11 @@ impl Scalar for f32 {
         v as f32
     }
     fn glam_mat(r: [[f32; 3]; 3]) -> glam::Mat3 {
-        glam::Mat3::from_cols_array_2d(&[[r[0][0], r[1][0], r[2][0]], [r[0][1], r[1][1], r[2][1]], [r[0][2], r[1][2], r[2][2]]])
+        glam::Mat3::from_cols_array_2d(&[
+            [r[0][0], r[1][0], r[2][0]],
+            [r[0][1], r[1][1], r[2][1]],
+            [r[0][2], r[1][2], r[2][2]],
+        ])
     }
     #[inline]
     fn glam_quat(m: &glam::Mat3) -> glam::Quat {
@@ -51,7 +55,11 @@ impl Scalar for f64 {
         v
     }
     fn glam_mat(r: [[f64; 3]; 3]) -> glam::DMat3 {
-        glam::DMat3::from_cols_array_2d(&[[r[0][0], r[1][0], r[2][0]], [r[0][1], r[1][1], r[2][1]], [r[0][2], r[1][2], r[2][2]]])
+        glam::DMat3::from_cols_array_2d(&[
+            [r[0][0], r[1][0], r[2][0]],
+            [r[0][1], r[1][1], r[2][1]],
+            [r[0][2], r[1][2], r[2][2]],
+        ])
     }
     #[inline]
     fn glam_quat(m: &glam::DMat3) -> glam::DQuat {
@@ -69,11 +77,13 @@ fn rotations<T: Scalar>(n: usize) -> Vec<[[T; 3]; 3]> {
         (s.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
     };
     (0..n)
-        .map(|_| loop {
-            let q = Quaternion::new(next(), next(), next(), next());
-            if q.norm() > 1e-3 {
-                let m = UnitQuaternion::new_normalize(q).to_rotation_matrix();
-                break std::array::from_fn(|i| std::array::from_fn(|j| T::of_f64(m[(i, j)])));
+        .map(|_| {
+            loop {
+                let q = Quaternion::new(next(), next(), next(), next());
+                if q.norm() > 1e-3 {
+                    let m = UnitQuaternion::new_normalize(q).to_rotation_matrix();
+                    break std::array::from_fn(|i| std::array::from_fn(|j| T::of_f64(m[(i, j)])));
+                }
             }
         })
         .collect()

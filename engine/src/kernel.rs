@@ -598,10 +598,7 @@ fn find_claim(r: &Replay, lit: &syn::LitStr, name: &str, errs: &Errs) -> Result<
     };
     let it = &r.items[item_ix];
     let Some(link) = it.links.first() else {
-        return Err(errs.at(
-            lit.span(),
-            format!("({label}) in `{name}` states no equation to build from"),
-        ));
+        return Err(errs.at(lit.span(), format!("({label}) in `{name}` states no equation to build from")));
     };
     if let Some(bad) = it.links.iter().find(|l| !l.verdict.holds()) {
         let detail = match &bad.verdict {
@@ -653,13 +650,21 @@ impl Errs {
 
     /// On stable Rust a span cannot be joined: `new_spanned` marks the first to the last token.
     fn on(&self, tokens: &dyn ToTokens, msg: String) -> KernelError {
-        KernelError { error: syn::Error::new_spanned(tokens.to_token_stream(), msg), track: self.track.clone() }
+        KernelError {
+            error: syn::Error::new_spanned(tokens.to_token_stream(), msg),
+            track: self.track.clone(),
+        }
     }
 }
 
 /// Reads the signature: each parameter is an object of the derivation made of distinct symbols
 /// (a scalar `T`, a vector `[T; 3]`, a quaternion `[T; 4]` or a matrix `[[T; 3]; 3]` of rows).
-fn signature(r: &mut Replay, func: &syn::ForeignItemFn, name: &str, errs: &Errs) -> Result<Signature, KernelError> {
+fn signature(
+    r: &mut Replay,
+    func: &syn::ForeignItemFn,
+    name: &str,
+    errs: &Errs,
+) -> Result<Signature, KernelError> {
     let sig = &func.sig;
     let mut inputs: Vec<Input> = Vec::new();
     let mut element: Option<syn::Type> = None;
@@ -683,10 +688,9 @@ fn signature(r: &mut Replay, func: &syn::ForeignItemFn, name: &str, errs: &Errs)
         match &element {
             None => element = Some(elem.clone()),
             Some(e) if e.to_token_stream().to_string() != elem.to_token_stream().to_string() => {
-                return Err(errs.on(
-                    &pt.ty,
-                    "all parameters and the result must have one element type".to_string(),
-                ));
+                return Err(
+                    errs.on(&pt.ty, "all parameters and the result must have one element type".to_string())
+                );
             }
             _ => {}
         }
@@ -740,10 +744,9 @@ fn signature(r: &mut Replay, func: &syn::ForeignItemFn, name: &str, errs: &Errs)
     let ret = match &sig.output {
         syn::ReturnType::Type(_, t) => (**t).clone(),
         syn::ReturnType::Default => {
-            return Err(errs.on(
-                sig,
-                "the kernel returns its result: add `-> [[T; 3]; 3]` or the like".to_string(),
-            ));
+            return Err(
+                errs.on(sig, "the kernel returns its result: add `-> [[T; 3]; 3]` or the like".to_string())
+            );
         }
     };
     let element = match element {
@@ -883,7 +886,11 @@ fn scalar_kind(
         return Err(format!(
             "generic kernels need the bound `{id}: {}` (it supplies the arithmetic{})",
             bound.to_token_stream().to_string().replace(' ', ""),
-            if bound.to_token_stream().to_string() == real.to_token_stream().to_string() { " and the constants" } else { ", the constants, sqrt and comparisons" }
+            if bound.to_token_stream().to_string() == real.to_token_stream().to_string() {
+                " and the constants"
+            } else {
+                ", the constants, sqrt and comparisons"
+            }
         ));
     }
     Ok(Scalar::Generic { ty: id.clone(), real })
@@ -945,8 +952,9 @@ fn output_kind(
 
 /// Evaluates the program over exact rational functions and compares with the entries.
 fn verify_program(slp: &Slp, inputs: &[(Var, String)], entries: &Value) -> Result<(), String> {
-    verify_outputs(slp, inputs, &entries.num, &entries.den)
-        .map_err(|k| format!("the generated program differs from the verified {}", entries.shape.entry_name(k)))
+    verify_outputs(slp, inputs, &entries.num, &entries.den).map_err(|k| {
+        format!("the generated program differs from the verified {}", entries.shape.entry_name(k))
+    })
 }
 
 /// Evaluates the program over exact rational functions: output `k` must be `num[k] / den`;

@@ -11,7 +11,8 @@ fn core_dir() -> std::path::PathBuf {
 }
 
 fn emitted() -> String {
-    let kernels = versor_engine::kernel::kernels_in(KERNELS_RS, Some(&core_dir())).expect("kernels.rs parses");
+    let kernels =
+        versor_engine::kernel::kernels_in(KERNELS_RS, Some(&core_dir())).expect("kernels.rs parses");
     let mut out = String::new();
     for k in kernels {
         let k = k.unwrap_or_else(|e| panic!("{}", e.error));

@@ -262,7 +262,6 @@ fn exact(q: [f64; 4], form: Form) -> [[Dd; 3]; 3] {
         Form::Homogeneous | Form::Normalised => {
             [ww.add(xx).sub(yy).sub(zz), ww.sub(xx).add(yy).sub(zz), ww.sub(xx).sub(yy).add(zz)]
         }
-        Form::Pivot => panic!("the pivot form is not a matrix form (tests/tests/shepperd.rs checks it)"),
     };
     let n2 = ww.add(xx).add(yy).add(zz);
     std::array::from_fn(|i| {

@@ -238,7 +238,8 @@ fn nalgebra_wrappers_keep_the_scalar_first() {
 #[test]
 fn agrees_with_nalgebra_and_glam() {
     let mut rng = Rng::new(0x9A1A);
-    let mut cases: Vec<(String, [f64; 4])> = (0..10_000).map(|i| (format!("random {i}"), rng.unit_quat())).collect();
+    let mut cases: Vec<(String, [f64; 4])> =
+        (0..10_000).map(|i| (format!("random {i}"), rng.unit_quat())).collect();
     cases.extend(hard_cases());
     let (mut worst_na, mut worst_glam, mut worst_glam32) = (0.0f64, 0.0f64, 0.0f64);
     for (name, q) in cases {
@@ -319,7 +320,9 @@ fn slightly_non_orthogonal_f32_matrices() {
         let norm = got.iter().map(|x| x * x).sum::<f64>().sqrt();
         worst_norm = worst_norm.max((norm - 1.0).abs() / eps);
     }
-    eprintln!("f32, entries perturbed by ≤ 4 ulps: worst {worst:.2} ulps from q, |q| − 1 ≤ {worst_norm:.2} ulps");
+    eprintln!(
+        "f32, entries perturbed by ≤ 4 ulps: worst {worst:.2} ulps from q, |q| − 1 ≤ {worst_norm:.2} ulps"
+    );
     // Measured: 2.51 ulps from q, 1.99 ulps of norm.
     assert!(worst <= 4.0 && worst_norm <= 4.0, "{worst} ulps, norm {worst_norm} ulps");
 }
@@ -395,10 +398,7 @@ fn the_real_branches_generate() {
 
 #[test]
 fn a_branch_with_a_wrong_sign_is_rejected() {
-    let wrong = SHEPPERD.replace(
-        "(S.21) 4 q1 q = (r32 − r23,",
-        "(S.21) 4 q1 q = (r23 − r32,",
-    );
+    let wrong = SHEPPERD.replace("(S.21) 4 q1 q = (r32 − r23,", "(S.21) 4 q1 q = (r23 − r32,");
     assert_ne!(wrong, SHEPPERD);
     rejected(&wrong, BRANCHES, SIG, &["(S.21) does not hold", "FAILS"]);
 }
@@ -419,9 +419,19 @@ fn a_left_side_other_than_4_qk_q_is_rejected() {
 
 #[test]
 fn a_repeated_or_missing_pivot_is_rejected() {
-    rejected(SHEPPERD, r#"branches = ["(S.20)", "(S.21)", "(S.21)", "(S.23)"]"#, SIG, &["pivots on q1 like (S.21)"]);
+    rejected(
+        SHEPPERD,
+        r#"branches = ["(S.20)", "(S.21)", "(S.21)", "(S.23)"]"#,
+        SIG,
+        &["pivots on q1 like (S.21)"],
+    );
     rejected(SHEPPERD, r#"branches = ["(S.20)", "(S.21)", "(S.22)"]"#, SIG, &["4 branches, not 3"]);
-    rejected(SHEPPERD, r#"branches = ["(S.20)", "(S.99)", "(S.22)", "(S.23)"]"#, SIG, &["no claim labelled (S.99)"]);
+    rejected(
+        SHEPPERD,
+        r#"branches = ["(S.20)", "(S.99)", "(S.22)", "(S.23)"]"#,
+        SIG,
+        &["no claim labelled (S.99)"],
+    );
 }
 
 #[test]
@@ -431,7 +441,12 @@ fn pivots_that_do_not_sum_to_a_constant_are_rejected() {
     let extra = format!(
         "{SHEPPERD}\n(S.30) 4 q0 q = (r11² + r21² + r31² + r11 + r22 + r33, ⟨(r32 − r23) (r13 − r31) (r21 − r12)⟩)\n"
     );
-    rejected(&extra, r#"branches = ["(S.30)", "(S.21)", "(S.22)", "(S.23)"]"#, SIG, &["sum to", "not a positive constant"]);
+    rejected(
+        &extra,
+        r#"branches = ["(S.30)", "(S.21)", "(S.22)", "(S.23)"]"#,
+        SIG,
+        &["sum to", "not a positive constant"],
+    );
 }
 
 #[test]
@@ -443,7 +458,12 @@ fn a_right_side_that_needs_the_quaternion_is_rejected() {
 #[test]
 fn wrong_signatures_and_arguments_are_rejected() {
     rejected(SHEPPERD, BRANCHES, "fn f<T: versor::RealOrd>(m: [[T; 3]; 3]) -> [T; 3];", &["`[T; 4]`"]);
-    rejected(SHEPPERD, BRANCHES, "fn f<T: versor::Real>(m: [[T; 3]; 3]) -> [T; 4];", &["T: ::versor::RealOrd"]);
+    rejected(
+        SHEPPERD,
+        BRANCHES,
+        "fn f<T: versor::Real>(m: [[T; 3]; 3]) -> [T; 4];",
+        &["T: ::versor::RealOrd"],
+    );
     rejected(SHEPPERD, BRANCHES, "fn f<T: versor::RealOrd>(m: [T; 9]) -> [T; 4];", &["[[T; 3]; 3]"]);
     rejected(SHEPPERD, &format!(r#"{BRANCHES}, form = "unit""#), SIG, &["its form is \"pivot\""]);
     rejected(SHEPPERD, &format!(r#"{BRANCHES}, claim = "(S.20)""#), SIG, &["either `claim` or `branches`"]);

@@ -177,9 +177,11 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
     }
     let ret_ok = matches!(super::array_of(&ret), Some((Some(4), e)) if super::array_of(&e).is_some_and(|(n, _)| n.is_none()));
     if !ret_ok {
-        return Err(errs.on(&ret, "a pivoting kernel returns the quaternion: the return type is `[T; 4]`".to_string()));
+        return Err(errs
+            .on(&ret, "a pivoting kernel returns the quaternion: the return type is `[T; 4]`".to_string()));
     }
-    let real_ord: syn::Path = ctx.args.real_ord.clone().unwrap_or_else(|| syn::parse_quote!(::versor::RealOrd));
+    let real_ord: syn::Path =
+        ctx.args.real_ord.clone().unwrap_or_else(|| syn::parse_quote!(::versor::RealOrd));
     let scalar = scalar_kind(&element, sig, ctx.args.real.clone(), Some(real_ord.clone()))
         .map_err(|m| errs.on(&element, m))?;
 
@@ -206,7 +208,11 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
     verify_outputs(&slp, &named, &entries, &Poly::one()).map_err(|i| {
         errs.at(
             sig.ident.span(),
-            format!("internal error: the generated program differs from entry {} of ({})", i % 4, branches[i / 4].claim.label),
+            format!(
+                "internal error: the generated program differs from entry {} of ({})",
+                i % 4,
+                branches[i / 4].claim.label
+            ),
         )
     })?;
 
@@ -260,7 +266,9 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
     // Hypotheses the branches hold under, in file order.
     let mut hypotheses: Vec<String> = Vec::new();
     for h in r.hypotheses() {
-        if branches.iter().any(|b| b.claim.verdict.hypotheses().contains(&h.label)) && !hypotheses.contains(&h.label) {
+        if branches.iter().any(|b| b.claim.verdict.hypotheses().contains(&h.label))
+            && !hypotheses.contains(&h.label)
+        {
             hypotheses.push(h.label.clone());
         }
     }
