@@ -457,4 +457,58 @@ mod tests {
         let Verdict::Fails(f) = verdict(&mut ch, v(3), c(4)) else { panic!("v3 = 3") };
         assert_eq!((f.lhs_value, f.rhs_value), (Rational::new(3, 1).unwrap(), Rational::new(4, 1).unwrap()));
     }
+
+    #[test]
+    fn the_exhaustive_search_finds_a_minimum_where_greedy_removal_would_not() {
+        // x = 0 follows from (X) alone, or from (D) and (Y) together. Removing hypotheses one by
+        // one in file order would drop (X) first and end with two.
+        let mut ch = Checker::new(10_000, 2);
+        ch.assume(hyp("X", vec![v(0)]));
+        ch.assume(hyp("D", vec![v(0).sub(&v(1))]));
+        ch.assume(hyp("Y", vec![v(1)]));
+        assert_eq!(verdict(&mut ch, v(0), c(0)), Verdict::HoldsUnder(vec!["X".into()]));
+    }
+
+    #[test]
+    fn a_counterexample_satisfies_every_hypothesis_in_force() {
+        // On the circle with z = 2, z x = 2 y is false; the point must have z = 2 as well.
+        let mut ch = Checker::new(10_000, 3);
+        ch.assume(hyp("C", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).sub(&c(1))]));
+        ch.assume(hyp("Z", vec![v(2).sub(&c(2))]));
+        let Verdict::Fails(f) = verdict(&mut ch, v(2).mul(&v(0)), c(2).mul(&v(1))) else { panic!("false") };
+        assert_eq!(f.hypotheses, ["C".to_string(), "Z".to_string()]);
+        let mut point = vec![Rational::new(0, 1).unwrap(); 3];
+        for (var, value) in &f.point {
+            point[var.0 as usize] = value.clone();
+        }
+        for h in ch.hypotheses() {
+            assert!(h.generators.iter().all(|g| g.eval(&point).is_zero()), "violates ({})", h.label);
+        }
+    }
+
+    #[test]
+    fn without_a_rational_point_the_verdict_is_undecided_and_names_the_entry() {
+        // x² + y² = −1 has no rational (or real) point, yet is consistent over the rationals'
+        // algebraic closure: a false claim under it is undecided, never "holds".
+        let mut ch = Checker::new(10_000, 2);
+        ch.assume(hyp("I", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).add(&c(1))]));
+        let lhs = Value::new(Shape::Vector, vec![c(0), v(0), c(0)]);
+        let rhs = Value::new(Shape::Vector, vec![c(0), c(0), c(0)]);
+        let residuals: Vec<Poly> = lhs.num.iter().zip(&rhs.num).map(|(a, b)| a.sub(b)).collect();
+        let Verdict::Undecided(why) = ch.check(&lhs, &rhs, &residuals) else { panic!("no point exists") };
+        assert!(why.starts_with(&Shape::Vector.entry_name(1)), "{why}");
+    }
+
+    #[test]
+    fn polynomials_show_with_their_names_in_each_style() {
+        let p = v(0).mul(&v(0)).add(&v(1));
+        let names = ["q1".to_string(), "x'2".to_string()];
+        let unicode = show(&p, PolyStyle::Unicode, &names);
+        assert!(unicode.contains("q1") && unicode.contains("x'2") || unicode.contains("x′2"), "{unicode}");
+        let latex = show(&p, PolyStyle::Latex, &names);
+        assert!(latex.contains("q_{1}") || latex.contains("q_1"), "{latex}");
+        assert_ne!(unicode, latex);
+        // A variable without a name is shown by its index.
+        assert!(show(&v(5), PolyStyle::Unicode, &names).contains("v5"));
+    }
 }

@@ -315,6 +315,24 @@ mod tests {
         p.display(crate::algebra::PolyStyle::Ascii, &name).to_string()
     }
 
+    /// Past degree 255 a reduction step can need an exponent above 255: strictly (while a basis
+    /// is built) that stops the reduction, otherwise the divisor is skipped for that term, which
+    /// leaves a congruent, partly reduced result. Below the overflow the step is exact.
+    #[test]
+    fn reductions_past_degree_255() {
+        let (x, y, z) = (q(0), q(1), q(2));
+        let p = x.pow(255).mul(&y.pow(2));
+        let mut budget = Budget::new(1000);
+        let mut meter = Meter { budget: &mut budget, used: 0 };
+        // y ↦ 1: x^255 y^2 reduces to x^255 through the degree-256 term x^255 y.
+        assert_eq!(normal_form(&[y.sub(&k(1))], &p, &mut meter, true).ok(), Some(x.pow(255)));
+        assert_eq!(normal_form(&[y.add(&k(1))], &p, &mut meter, true).ok(), Some(x.pow(255)));
+        // y² ↦ x z needs x^256 z: skipped (p stays), or an error when strict.
+        let g = [y.mul(&y).sub(&x.mul(&z))];
+        assert_eq!(normal_form(&g, &p, &mut meter, false).ok(), Some(p.clone()));
+        assert!(matches!(normal_form(&g, &p, &mut meter, true), Err(Stop::Overflow)));
+    }
+
     fn basis(gens: &[Poly]) -> GroebnerBasis {
         GroebnerBasis::new(gens, &mut Budget::new(100_000)).expect("within budget")
     }
