@@ -100,23 +100,28 @@ fn group<T: Scalar>(c: &mut Criterion, n: usize) {
         .sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(2));
-    let kernels: [(&str, fn([T; 4], [T; 3]) -> [T; 3]); 3] = [
-        ("versor_rotate_unit", versor::rotate::rotate_unit),
-        ("versor_rotate", versor::rotate::rotate),
-        ("versor_matrix_then_product", |q, v| {
-            let m = versor::kernels::rotation_unit(q);
-            std::array::from_fn(|i| m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2])
-        }),
-    ];
-    for (name, f) in kernels {
+    // Each kernel through a generic function, not a `fn` pointer: an indirect call would not
+    // inline, and the library loops it is compared with do.
+    fn each<T: Scalar>(
+        g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+        name: &str,
+        (qs, vs, out): (&[[T; 4]], &[[T; 3]], &mut [[T; 3]]),
+        f: impl Fn([T; 4], [T; 3]) -> [T; 3],
+    ) {
         g.bench_function(name, |b| {
             b.iter(|| {
-                for ((o, q), v) in black_box(&mut out).iter_mut().zip(black_box(&qs)).zip(black_box(&vs)) {
+                for ((o, q), v) in black_box(&mut *out).iter_mut().zip(black_box(qs)).zip(black_box(vs)) {
                     *o = f(*q, *v);
                 }
             })
         });
     }
+    each(&mut g, "versor_rotate_unit", (&qs, &vs, &mut out), versor::rotate::rotate_unit);
+    each(&mut g, "versor_rotate", (&qs, &vs, &mut out), versor::rotate::rotate);
+    each(&mut g, "versor_matrix_then_product", (&qs, &vs, &mut out), |q, v| {
+        let m = versor::kernels::rotation_unit(q);
+        std::array::from_fn(|i| m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2])
+    });
     g.bench_function("nalgebra_unit_quaternion_mul_vector", |b| {
         b.iter(|| {
             for ((o, q), v) in black_box(&mut na_out).iter_mut().zip(black_box(&na_q)).zip(black_box(&na_v)) {

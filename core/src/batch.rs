@@ -399,6 +399,20 @@ fn soa_stream<T: Stream>(
     for b in 0..blocks {
         let mut buf = [[zero; BLOCK]; 9];
         let o = b * BLOCK;
+        // Out of cache the loop waits on its loads: ask for each input line 1 KiB ahead (the
+        // hardware prefetcher alone left it ~35% above the streaming floor in f32, ~45% in f64).
+        #[cfg(target_arch = "x86_64")]
+        for s in [w, x, y, z] {
+            let ahead = s.as_ptr().wrapping_add(o).cast::<i8>().wrapping_add(1024);
+            for line in (0..BLOCK * size).step_by(64) {
+                // SAFETY: a prefetch never faults, whatever the address.
+                unsafe {
+                    core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(
+                        ahead.wrapping_add(line),
+                    )
+                };
+            }
+        }
         let (w, x, y, z) = (&w[o..o + BLOCK], &x[o..o + BLOCK], &y[o..o + BLOCK], &z[o..o + BLOCK]);
         for l in 0..BLOCK {
             let r = kernel([w[l], x[l], y[l], z[l]]);

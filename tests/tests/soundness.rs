@@ -169,6 +169,44 @@ fn every_claim_of_the_annex_rejects_its_mutants() {
 }
 
 #[test]
+fn every_claim_of_the_convention_files_rejects_its_mutants() {
+    let all = std::env::var_os("VERSOR_ALL_MUTANTS").is_some();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../engine/derivations/conventions");
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert!(files.len() >= 6, "the convention files: {files:?}");
+    let mut sum = Tally::default();
+    for path in files {
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let source = std::fs::read_to_string(&path).unwrap();
+        let t = run(&name, &source, if all { usize::MAX } else { 2 });
+        eprintln!(
+            "{name} mutants: {} generated, {} caught, {} equivalent, {} unviable",
+            t.total,
+            t.caught,
+            t.equivalent.len(),
+            t.unviable
+        );
+        for e in &t.equivalent {
+            eprintln!("  equivalent: {name} {e}");
+        }
+        assert_eq!(t.caught + t.equivalent.len() + t.unviable, t.total);
+        assert!(t.total > 0 && t.caught * 2 > t.total, "{name}: most mutants must be caught: {t:?}");
+        sum.total += t.total;
+        sum.caught += t.caught;
+        sum.unviable += t.unviable;
+        sum.equivalent.extend(t.equivalent);
+    }
+    eprintln!(
+        "convention mutants: {} generated, {} caught, {} equivalent, {} unviable",
+        sum.total,
+        sum.caught,
+        sum.equivalent.len(),
+        sum.unviable
+    );
+}
+
+#[test]
 fn the_generator_mutates_each_kind_of_token() {
     let m: Vec<String> = mutants("p ∘ q = 2 q0 + x'1 − a").into_iter().map(|(d, _)| d).collect();
     for kind in ["swap operands of ∘", "+→−", "−→+", "index 0→1", "index 1→2", "drop 2", "2→4"]
