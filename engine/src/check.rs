@@ -74,6 +74,9 @@ pub struct Failure {
     pub rhs_value: Rational,
 }
 
+/// Names the test behind an undecided verdict's certificate (reports and tests look for it).
+pub const RADICAL_TEST: &str = "Rabinowitsch test";
+
 /// Checks claims against the hypotheses in force, caching Gröbner bases by subset.
 pub struct Checker {
     hypotheses: Vec<Hypothesis>,
@@ -226,6 +229,18 @@ impl Checker {
         Ok(mask)
     }
 
+    /// Whether `r` vanishes wherever all of `generators` vanish (over ℂ): by the Rabinowitsch
+    /// trick, exactly when 1 is in the ideal of `generators` and `1 − t·r`, `t` a fresh variable.
+    /// `None` when the budget runs out or no variable is left.
+    fn in_radical(&self, generators: &[Poly], r: &Poly) -> Option<bool> {
+        let fresh = generators.iter().chain([r]).filter_map(Poly::max_var).map(|v| v.0).max().unwrap_or(0);
+        let t = Poly::var(Var(fresh.checked_add(1)?));
+        let mut gens = generators.to_vec();
+        gens.push(Poly::one().sub(&t.mul(r)));
+        let mut budget = Budget { steps_left: self.max_steps };
+        GroebnerBasis::new(&gens, &mut budget).ok().map(|b| b.is_trivial())
+    }
+
     fn refute(&mut self, all: u64, lhs: &Value, rhs: &Value, residuals: &[Poly]) -> Verdict {
         let basis = match self.basis(all) {
             Ok(b) => b,
@@ -262,9 +277,21 @@ impl Checker {
         });
         let (Some(point), Some((i, a, b))) = (point, found) else {
             let first = reduced.iter().position(|r| !r.is_zero()).unwrap_or(0);
+            let certificate = match self.in_radical(&generators, &reduced[first]) {
+                Some(false) => format!(
+                    "; it is not in the radical of the hypotheses' ideal ({RADICAL_TEST}), so the two \
+                     sides differ at some complex point where the hypotheses hold: the claim is false, \
+                     but no counterexample with rational coordinates exists or was found"
+                ),
+                Some(true) => format!(
+                    "; a power of it is in the hypotheses' ideal ({RADICAL_TEST}), so the two sides \
+                     agree wherever the hypotheses hold, though not by ideal membership"
+                ),
+                None => String::new(),
+            };
             return Verdict::Undecided(format!(
                 "{} does not reduce to zero modulo the hypotheses in force, but no rational point \
-                 was found where they hold and the two sides differ",
+                 was found where they hold and the two sides differ{certificate}",
                 lhs.shape.entry_name(first)
             ));
         };
@@ -497,6 +524,27 @@ mod tests {
         let residuals: Vec<Poly> = lhs.num.iter().zip(&rhs.num).map(|(a, b)| a.sub(b)).collect();
         let Verdict::Undecided(why) = ch.check(&lhs, &rhs, &residuals) else { panic!("no point exists") };
         assert!(why.starts_with(&Shape::Vector.entry_name(1)), "{why}");
+        assert!(why.contains("not in the radical") && why.contains(RADICAL_TEST), "{why}");
+    }
+
+    #[test]
+    fn the_radical_test_tells_false_claims_from_true_ones_without_rational_points() {
+        // 2 x² = 1 has no rational point. There x² = 1/2 holds by ideal membership, and x = 0 is
+        // false at both (irrational) points. Under (2 x² − 1)² = 0, x² = 1/2 is still true at
+        // every point, but only a power of its residual is in the ideal.
+        let half = Poly::constant(Rational::new(1, 2).unwrap());
+        let h = v(0).mul(&v(0)).scale(&Rational::new(2, 1).unwrap()).sub(&c(1));
+        let mut ch = Checker::new(10_000, 1);
+        ch.assume(hyp("H", vec![h.clone()]));
+        assert_eq!(verdict(&mut ch, v(0).mul(&v(0)), half.clone()), Verdict::HoldsUnder(vec!["H".into()]));
+        let Verdict::Undecided(why) = verdict(&mut ch, v(0), c(0)) else { panic!("irrational points") };
+        assert!(why.contains("not in the radical"), "{why}");
+        let mut ch = Checker::new(10_000, 1);
+        ch.assume(hyp("H2", vec![h.mul(&h)]));
+        let Verdict::Undecided(why) = verdict(&mut ch, v(0).mul(&v(0)), half) else {
+            panic!("not by membership")
+        };
+        assert!(why.contains("a power of it is in the hypotheses' ideal"), "{why}");
     }
 
     #[test]

@@ -6,7 +6,7 @@
 //! proves the mutated claim true: listed, and cross-checked numerically), or *unviable* (it no
 //! longer parses or type-checks, which also stops it). An undecided mutant is an escape.
 //!
-//! CI runs a deterministic sample of the mutants of every claim; `VERSOR_ALL_MUTANTS=1` runs all.
+//! Every mutant of every claim runs, in CI too (about 2,200 replays, ~10 s in a debug build).
 
 use versor_engine::algebra::Rational;
 use versor_engine::check::Verdict;
@@ -85,6 +85,8 @@ struct Tally {
     total: usize,
     caught: usize,
     equivalent: Vec<String>,
+    /// Proved false by the radical test where the hypotheses have no rational point.
+    refuted: Vec<String>,
     unviable: usize,
 }
 
@@ -143,6 +145,11 @@ fn run(name: &str, source: &str, per_claim: usize) -> Tally {
                     t.equivalent
                         .push(format!("({label}) {desc}: {}", versor_engine::report::verdict_word(v)));
                 }
+                // No rational point satisfies the hypotheses (gimbal lock: cos²(θ/2) = 1/2), so no
+                // exact counterexample exists; the radical test still proves the mutant false.
+                Verdict::Undecided(why) if why.contains("not in the radical") => {
+                    t.refuted.push(format!("({label}) {desc}"));
+                }
                 Verdict::Undecided(why) => panic!("({label}) {desc}: escaped as undecided: {why}"),
             }
         }
@@ -152,8 +159,7 @@ fn run(name: &str, source: &str, per_claim: usize) -> Tally {
 
 #[test]
 fn every_claim_of_the_annex_rejects_its_mutants() {
-    let all = std::env::var_os("VERSOR_ALL_MUTANTS").is_some();
-    let t = run("annex-a.versor", ANNEX_A, if all { usize::MAX } else { 6 });
+    let t = run("annex-a.versor", ANNEX_A, usize::MAX);
     eprintln!(
         "annex mutants: {} generated, {} caught, {} equivalent, {} unviable",
         t.total,
@@ -164,13 +170,13 @@ fn every_claim_of_the_annex_rejects_its_mutants() {
     for e in &t.equivalent {
         eprintln!("  equivalent: {e}");
     }
+    assert!(t.refuted.is_empty(), "every annex hypothesis has rational points: {t:?}");
     assert_eq!(t.caught + t.equivalent.len() + t.unviable, t.total);
     assert!(t.caught * 2 > t.total, "most mutants must be caught: {t:?}");
 }
 
 #[test]
 fn every_claim_of_the_convention_files_rejects_its_mutants() {
-    let all = std::env::var_os("VERSOR_ALL_MUTANTS").is_some();
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../engine/derivations/conventions");
     let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
     files.sort();
@@ -179,28 +185,34 @@ fn every_claim_of_the_convention_files_rejects_its_mutants() {
     for path in files {
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let source = std::fs::read_to_string(&path).unwrap();
-        let t = run(&name, &source, if all { usize::MAX } else { 2 });
+        let t = run(&name, &source, usize::MAX);
         eprintln!(
-            "{name} mutants: {} generated, {} caught, {} equivalent, {} unviable",
+            "{name} mutants: {} generated, {} caught, {} refuted without a rational point, {} equivalent, {} unviable",
             t.total,
             t.caught,
+            t.refuted.len(),
             t.equivalent.len(),
             t.unviable
         );
         for e in &t.equivalent {
             eprintln!("  equivalent: {name} {e}");
         }
-        assert_eq!(t.caught + t.equivalent.len() + t.unviable, t.total);
+        for e in &t.refuted {
+            eprintln!("  refuted without a rational point: {name} {e}");
+        }
+        assert_eq!(t.caught + t.refuted.len() + t.equivalent.len() + t.unviable, t.total);
         assert!(t.total > 0 && t.caught * 2 > t.total, "{name}: most mutants must be caught: {t:?}");
         sum.total += t.total;
         sum.caught += t.caught;
         sum.unviable += t.unviable;
         sum.equivalent.extend(t.equivalent);
+        sum.refuted.extend(t.refuted);
     }
     eprintln!(
-        "convention mutants: {} generated, {} caught, {} equivalent, {} unviable",
+        "convention mutants: {} generated, {} caught, {} refuted without a rational point, {} equivalent, {} unviable",
         sum.total,
         sum.caught,
+        sum.refuted.len(),
         sum.equivalent.len(),
         sum.unviable
     );
