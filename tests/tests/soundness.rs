@@ -3,8 +3,10 @@
 //! For each labelled statement with claims, the mutation generator flips a sign, swaps a
 //! subscript, drops or doubles a factor 2, exchanges the operands of ∘ or ×, and replays the file.
 //! Each mutant must be *caught* (its claim fails, with a counterexample), *equivalent* (the engine
-//! proves the mutated claim true: listed, and cross-checked numerically), or *unviable* (it no
-//! longer parses or type-checks, which also stops it). An undecided mutant is an escape.
+//! proves the mutated claim true: listed, and cross-checked in floating point when it holds
+//! identically), *unviable* (it no longer parses or type-checks, which also stops it), or, where
+//! the hypotheses have no rational point, *refuted* by the radical test. Any other undecided
+//! mutant is an escape.
 //!
 //! Every mutant of every claim runs, in CI too (about 2,200 replays, ~10 s in a debug build).
 
