@@ -102,10 +102,11 @@ fn group<T: Scalar>(c: &mut Criterion, n: usize) {
         .measurement_time(Duration::from_secs(2));
     // Each kernel through a generic function, not a `fn` pointer: an indirect call would not
     // inline, and the library loops it is compared with do.
+    type Data<'a, T> = (&'a [[T; 4]], &'a [[T; 3]], &'a mut [[T; 3]]);
     fn each<T: Scalar>(
         g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
         name: &str,
-        (qs, vs, out): (&[[T; 4]], &[[T; 3]], &mut [[T; 3]]),
+        (qs, vs, out): Data<'_, T>,
         f: impl Fn([T; 4], [T; 3]) -> [T; 3],
     ) {
         g.bench_function(name, |b| {
