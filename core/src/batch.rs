@@ -274,6 +274,8 @@ pub fn rotation_homogeneous_soa<T: Real>(
 }
 
 /// Elements per block of the streaming loops: one 64-byte cache line of `f32`, two of `f64`.
+/// Blocks of 32 measured the same in f32 and 2.5× slower in f64 out of cache (four lines per
+/// array in flight overflow the write-combining buffers).
 const BLOCK: usize = 16;
 
 mod sealed {
