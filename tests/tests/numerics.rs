@@ -790,3 +790,34 @@ fn batch_length_mismatch_is_an_error() {
     assert_eq!(err, batch::LengthMismatch { expected: 3, found: 2 });
     assert_eq!(err.to_string(), "batch length mismatch: expected 3 elements, found a slice of 2");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The nalgebra-typed API, compared in nalgebra's own terms (approx)
+
+/// `versor::rotation`, `rotation_of_any`, `rotation_homogeneous` and `quaternion_from_rotation`
+/// against nalgebra, with approx's `relative_eq` on nalgebra types: entries within 4 ε of each
+/// other absolutely (they are at most 1 in magnitude, |q|² for the homogeneous form).
+#[test]
+fn nalgebra_wrappers_are_relative_eq_to_nalgebra() {
+    use approx::{assert_relative_eq, relative_eq};
+    let eps = 4.0 * f64::EPSILON;
+    let mut rng = XorShift64Star::new(0xa99);
+    for _ in 0..10_000 {
+        let [w, x, y, z] = rng.unit_quat();
+        let uq = UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z));
+        let r = uq.to_rotation_matrix();
+        assert_relative_eq!(versor::rotation(&uq), r, epsilon = eps, max_relative = eps);
+        // The matrix → quaternion kernel returns q or −q (R(−q) = R(q)).
+        let back = versor::quaternion_from_rotation(&r);
+        let same = relative_eq!(back, uq, epsilon = eps, max_relative = eps);
+        let opposite = relative_eq!(back.into_inner(), -uq.into_inner(), epsilon = eps, max_relative = eps);
+        assert!(same || opposite, "{uq:?} → {r} → {back:?}");
+        // Non-unit: normalised = nalgebra's rotation of q / |q|, homogeneous = |q|² times it.
+        let [w, x, y, z] = rng.scaled_quat();
+        let q = Quaternion::new(w, x, y, z);
+        let m = UnitQuaternion::new_normalize(q).to_rotation_matrix().into_inner();
+        assert_relative_eq!(versor::rotation_of_any(&q), m, epsilon = 2.0 * eps, max_relative = 2.0 * eps);
+        let n2 = q.norm_squared();
+        assert_relative_eq!(versor::rotation_homogeneous(&q), m * n2, epsilon = eps * n2, max_relative = eps);
+    }
+}
