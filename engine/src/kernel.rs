@@ -29,7 +29,7 @@ use crate::codegen::build;
 use crate::codegen::emit::{self, Output, Scalar};
 use crate::codegen::slp::{OpCount, SNode, Slp};
 use crate::limits::Limits;
-use crate::replay::{Replay, replay};
+use crate::replay::{Replay, replay_focused};
 use crate::report::{paren_labels, verdict_word};
 use crate::value::{Bounds, Shape, Value};
 
@@ -251,12 +251,12 @@ pub fn clear_replay_cache() {
     REPLAYS.with(|c| c.borrow_mut().clear());
 }
 
-fn cached_replay(name: &str, source: &str, limits: &Limits) -> Rc<RefCell<Replay>> {
-    let key = (name.to_string(), source.to_string(), format!("{limits:?}"));
+fn cached_replay(name: &str, source: &str, limits: &Limits, focus: &[String]) -> Rc<RefCell<Replay>> {
+    let key = (name.to_string(), source.to_string(), format!("{limits:?} {focus:?}"));
     REPLAYS.with(|c| {
         c.borrow_mut()
             .entry(key)
-            .or_insert_with(|| Rc::new(RefCell::new(replay(name, source, limits))))
+            .or_insert_with(|| Rc::new(RefCell::new(replay_focused(name, source, limits, Some(focus)))))
             .clone()
     })
 }
@@ -369,7 +369,15 @@ pub fn generate(
         (None, None, None) => Span::call_site(),
     };
 
-    let shared = cached_replay(&name, &source, &limits);
+    // Only the claims the kernel is built from are checked (the rest of the file is still
+    // parsed and type-checked): checking every other claim would be most of the macro's cost.
+    let focus: Vec<String> = args
+        .claim
+        .iter()
+        .chain(args.branches.iter().flat_map(|(_, lits)| lits))
+        .map(|lit| label_of(lit))
+        .collect();
+    let shared = cached_replay(&name, &source, &limits, &focus);
     let mut r = shared.borrow_mut();
     let errors: Vec<_> = r.diagnostics.iter().filter(|d| d.is_error()).cloned().collect();
     if !errors.is_empty() {
@@ -593,8 +601,13 @@ struct Claim {
 
 /// Finds the claim a literal such as `"(A.38)"` names, and checks that every link of it holds;
 /// otherwise an error on the literal that names the verdict and the failing entry.
+/// The label a claim literal names: `"(A.38)"` → `A.38`.
+fn label_of(lit: &syn::LitStr) -> String {
+    lit.value().trim().trim_start_matches('(').trim_end_matches(')').to_string()
+}
+
 fn find_claim(r: &Replay, lit: &syn::LitStr, name: &str, errs: &Errs) -> Result<Claim, KernelError> {
-    let label = lit.value().trim().trim_start_matches('(').trim_end_matches(')').to_string();
+    let label = label_of(lit);
     let Some(item_ix) = r.items.iter().position(|i| i.label.as_deref() == Some(label.as_str())) else {
         let mut labels: Vec<String> = r.items.iter().filter_map(|i| i.label.clone()).collect();
         labels.dedup();

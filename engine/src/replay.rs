@@ -226,6 +226,19 @@ fn bounds(limits: &Limits) -> Bounds {
 
 /// Replays a derivation: parses, checks every statement, and collects all diagnostics.
 pub fn replay(file_name: &str, source: &str, limits: &Limits) -> Replay {
+    replay_focused(file_name, source, limits, None)
+}
+
+/// The verdict of a claim that a focused replay did not check.
+pub const NOT_CHECKED: &str = "not checked: this replay checked only the claims a kernel is built from";
+
+/// [`replay`], checking only the statements labelled in `focus` (all of them for `None`).
+///
+/// Everything is still parsed, resolved and type-checked, and every hypothesis is in force; the
+/// other claims are lowered but not expanded or checked, and their links get the verdict
+/// *undecided* ([`NOT_CHECKED`]) and no values. The kernel macro uses this: it needs one claim,
+/// and checking the rest of a file it does not build from would be most of its cost.
+pub fn replay_focused(file_name: &str, source: &str, limits: &Limits, focus: Option<&[String]>) -> Replay {
     let mut r = Replayer {
         source,
         limits,
@@ -234,6 +247,7 @@ pub fn replay(file_name: &str, source: &str, limits: &Limits) -> Replay {
         checker: Checker::with_limits(limits.max_groebner_steps, limits.max_hypotheses, 0),
         diags: Vec::new(),
         items: Vec::new(),
+        checking: true,
     };
     if source.len() > limits.max_file_bytes {
         r.diags.push(
@@ -260,6 +274,7 @@ pub fn replay(file_name: &str, source: &str, limits: &Limits) -> Replay {
         r.env.names.entry(name).or_insert(Binding::Poisoned);
     }
     for stmt in &file.stmts {
+        r.checking = focus.is_none_or(|f| stmt.label.as_ref().is_some_and(|l| f.contains(&l.text)));
         let item = r.statement(stmt);
         r.items.push(item);
     }
@@ -274,6 +289,8 @@ struct Replayer<'s> {
     checker: Checker,
     diags: Vec<Diagnostic>,
     items: Vec<Item>,
+    /// Whether the claims of the current statement are checked (see [`replay_focused`]).
+    checking: bool,
 }
 
 /// A definition site: the statement and which part of its pattern a name is.
@@ -905,6 +922,18 @@ impl<'s> Replayer<'s> {
                 } else if let Some(z) = self.zero_like(lhs, rs) {
                     l_id = z;
                 }
+            }
+            if !self.checking {
+                return Some(Link {
+                    lhs_span: lhs.span,
+                    rhs_span: rhs.span,
+                    verdict: Verdict::Undecided(NOT_CHECKED.to_string()),
+                    chains: Vec::new(),
+                    readings: Vec::new(),
+                    side_conditions: Vec::new(),
+                    values: None,
+                    nodes: Some((l_id, r_id)),
+                });
             }
             let (lv, rv) = self.values(l_id, r_id, lhs.span, rhs.span)?;
             let bounds = self.bounds();

@@ -290,3 +290,33 @@ fn a_failure_names_the_entry_and_gives_an_exact_counterexample() {
     assert!(text.contains("entry (1,2) differs"), "{text}");
     assert!(text.contains("counterexample"), "{text}");
 }
+
+/// The macro's focused replay checks its claim exactly as the full replay does, keeps every
+/// hypothesis and definition, and marks every other claim as not checked.
+#[test]
+fn a_focused_replay_checks_only_its_claims() {
+    let limits = versor_engine::Limits::default();
+    let full = versor_engine::replay("annex-a.versor", versor_engine::ANNEX_A, &limits);
+    let focus = ["A.38".to_string(), "A.10".to_string()];
+    let part = versor_engine::replay::replay_focused(
+        "annex-a.versor",
+        versor_engine::ANNEX_A,
+        &limits,
+        Some(&focus),
+    );
+    assert_eq!(part.hypotheses().len(), full.hypotheses().len());
+    assert!(part.diagnostics.iter().all(|d| !d.is_error()));
+    for (a, b) in full.items.iter().zip(&part.items) {
+        assert_eq!(a.label, b.label);
+        assert_eq!(a.links.len(), b.links.len(), "{:?}", a.label);
+        let focused = a.label.as_ref().is_some_and(|l| focus.contains(l));
+        for (la, lb) in a.links.iter().zip(&b.links) {
+            if focused {
+                assert_eq!(la.verdict, lb.verdict, "{:?}", a.label);
+            } else {
+                assert_eq!(lb.verdict, Verdict::Undecided(versor_engine::replay::NOT_CHECKED.to_string()));
+            }
+        }
+    }
+    assert!(part.item("A.38").unwrap().links.iter().all(|l| l.verdict == Verdict::Holds));
+}
