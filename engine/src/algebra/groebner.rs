@@ -324,6 +324,10 @@ mod tests {
         let p = x.pow(255).mul(&y.pow(2));
         let mut budget = Budget::new(1000);
         let mut meter = Meter { budget: &mut budget, used: 0 };
+        // y ↦ 1 on x^255 y (degree 256): one step of the shifted-tail path, whose sign matters.
+        let one_step = x.pow(255).mul(&y);
+        assert_eq!(normal_form(&[y.sub(&k(1))], &one_step, &mut meter, true).ok(), Some(x.pow(255)));
+        assert_eq!(normal_form(&[y.add(&k(1))], &one_step, &mut meter, true).ok(), Some(x.pow(255).neg()));
         // y ↦ 1: x^255 y^2 reduces to x^255 through the degree-256 term x^255 y.
         assert_eq!(normal_form(&[y.sub(&k(1))], &p, &mut meter, true).ok(), Some(x.pow(255)));
         assert_eq!(normal_form(&[y.add(&k(1))], &p, &mut meter, true).ok(), Some(x.pow(255)));

@@ -407,6 +407,48 @@ mod tests {
         Monomial::from_exps(e)
     }
 
+    #[test]
+    fn with_exp_sets_one_exponent() {
+        assert_eq!(m(&[1, 2]).with_exp(Var(0), 3), m(&[3, 2]));
+        assert_eq!(m(&[1, 2]).with_exp(Var(1), 0), m(&[1]));
+        assert_eq!(m(&[1]).with_exp(Var(3), 2), m(&[1, 0, 0, 2]));
+        assert_eq!(m(&[1]).with_exp(Var(3), 0), m(&[1]));
+        let long: Vec<u8> = (0..30).map(|i| (i % 3) as u8).collect();
+        let mut want = long.clone();
+        want.resize(41, 0);
+        want[40] = 5;
+        assert_eq!(m(&long).with_exp(Var(40), 5), m(&want));
+        assert_eq!(m(&long).with_exp(Var(40), 5).degree(), m(&long).degree() + 5);
+    }
+
+    /// `is_canonical` must reject each way the representation can be broken (it guards the
+    /// structural `Eq`/`Hash` in debug assertions and the property tests).
+    #[test]
+    fn is_canonical_rejects_broken_representations() {
+        let mut buf = Buf([0; INLINE]);
+        buf.0[0] = 2;
+        buf.0[1] = 1;
+        let good = Monomial(Repr::Inline { len: 2, degree: 3, buf: Buf(buf.0) });
+        assert!(good.is_canonical() && good == m(&[2, 1]));
+        // A wrong degree cache.
+        assert!(!Monomial(Repr::Inline { len: 2, degree: 4, buf: Buf(buf.0) }).is_canonical());
+        // A trailing zero exponent.
+        assert!(!Monomial(Repr::Inline { len: 3, degree: 3, buf: Buf(buf.0) }).is_canonical());
+        // Nonzero bytes past `len`.
+        let mut dirty = buf.0;
+        dirty[5] = 1;
+        assert!(!Monomial(Repr::Inline { len: 2, degree: 3, buf: Buf(dirty) }).is_canonical());
+        // A length past the buffer.
+        assert!(!Monomial(Repr::Inline { len: INLINE as u8 + 1, degree: 3, buf: Buf(buf.0) }).is_canonical());
+        // A short vector on the heap, and a long one that is fine there.
+        assert!(!Monomial(Repr::Heap { degree: 3, exps: vec![2, 1].into() }).is_canonical());
+        let long: Vec<u8> = (0..=INLINE).map(|i| u8::from(i == INLINE)).collect();
+        assert!(Monomial(Repr::Heap { degree: 1, exps: long.clone().into() }).is_canonical());
+        let mut trailing = long;
+        trailing.push(0);
+        assert!(!Monomial(Repr::Heap { degree: 1, exps: trailing.into() }).is_canonical());
+    }
+
     /// Checks the listed monomials are in strictly descending grevlex order, pairwise.
     fn check_descending(ms: &[&[u8]]) {
         for (i, a) in ms.iter().enumerate() {
