@@ -395,8 +395,8 @@ fn soa_stream<T: Stream>(
         );
     }
     let zero = T::constant(0, 1);
-    let ms = [m0.as_mut_ptr(), m1.as_mut_ptr(), m2.as_mut_ptr(), m3.as_mut_ptr(), m4.as_mut_ptr()];
-    let ms2 = [m5.as_mut_ptr(), m6.as_mut_ptr(), m7.as_mut_ptr(), m8.as_mut_ptr()];
+    let outs = [&mut *m0, &mut *m1, &mut *m2, &mut *m3, &mut *m4, &mut *m5, &mut *m6, &mut *m7, &mut *m8];
+    let ms = outs.map(|m| m.as_mut_ptr());
     let (w, x, y, z) = (&q.w[head..tail], &q.x[head..tail], &q.y[head..tail], &q.z[head..tail]);
     for b in 0..blocks {
         let mut buf = [[zero; BLOCK]; 9];
@@ -422,7 +422,7 @@ fn soa_stream<T: Stream>(
                 buf[e][l] = *v;
             }
         }
-        for (e, p) in ms.iter().chain(&ms2).enumerate() {
+        for (e, p) in ms.iter().enumerate() {
             // SAFETY: every output has length `n` and `head + o + BLOCK <= tail <= n`; the
             // pointers come from the `&mut` slices, which nothing else touches meanwhile.
             unsafe { T::stream_block(p.add(head + o), &buf[e]) };
