@@ -375,7 +375,7 @@ pub fn generate(
         .claim
         .iter()
         .chain(args.branches.iter().flat_map(|(_, lits)| lits))
-        .map(|lit| label_of(lit))
+        .map(label_of)
         .collect();
     let shared = cached_replay(&name, &source, &limits, &focus);
     let mut r = shared.borrow_mut();
