@@ -371,12 +371,8 @@ pub fn generate(
 
     // Only the claims the kernel is built from are checked (the rest of the file is still
     // parsed and type-checked): checking every other claim would be most of the macro's cost.
-    let focus: Vec<String> = args
-        .claim
-        .iter()
-        .chain(args.branches.iter().flat_map(|(_, lits)| lits))
-        .map(label_of)
-        .collect();
+    let focus: Vec<String> =
+        args.claim.iter().chain(args.branches.iter().flat_map(|(_, lits)| lits)).map(label_of).collect();
     let shared = cached_replay(&name, &source, &limits, &focus);
     let mut r = shared.borrow_mut();
     let errors: Vec<_> = r.diagnostics.iter().filter(|d| d.is_error()).cloned().collect();

@@ -200,3 +200,22 @@ proptest! {
         let _ = versor_engine::report::text::render(&r, true);
     }
 }
+
+/// A new limit must come with a test that hits it: each name of `Limits::NAMES` is hit above
+/// or in macro_edges.rs (the macro-only `max_kernel_ops`).
+#[test]
+fn every_named_limit_is_hit_by_a_test() {
+    let this = include_str!("errors.rs");
+    let hit_here: String = this.split("fn every_named_limit_is_hit_by_a_test").next().unwrap().to_string();
+    let macro_edges = include_str!("macro_edges.rs");
+    for (name, _) in Limits::NAMES {
+        let quoted = format!("\"{name}\"");
+        let by_macro = format!("{name}` = ");
+        assert!(
+            hit_here.contains(&quoted)
+                || hit_here.contains(&format!("{name}:"))
+                || macro_edges.contains(&by_macro),
+            "no test hits the limit `{name}`"
+        );
+    }
+}
