@@ -408,6 +408,12 @@ mod tests {
     }
 
     #[test]
+    fn debug_shows_exponents_above_one() {
+        assert_eq!(format!("{:?}", m(&[1, 0, 2])), "q0*q2^2");
+        assert_eq!(format!("{:?}", Monomial::one()), "1");
+    }
+
+    #[test]
     fn with_exp_sets_one_exponent() {
         assert_eq!(m(&[1, 2]).with_exp(Var(0), 3), m(&[3, 2]));
         assert_eq!(m(&[1, 2]).with_exp(Var(1), 0), m(&[1]));
@@ -440,8 +446,11 @@ mod tests {
         assert!(!Monomial(Repr::Inline { len: 2, degree: 3, buf: Buf(dirty) }).is_canonical());
         // A length past the buffer.
         assert!(!Monomial(Repr::Inline { len: INLINE as u8 + 1, degree: 3, buf: Buf(buf.0) }).is_canonical());
-        // A short vector on the heap, and a long one that is fine there.
+        // A short vector on the heap (even one that exactly fills the inline buffer), and a long
+        // one that is fine there.
         assert!(!Monomial(Repr::Heap { degree: 3, exps: vec![2, 1].into() }).is_canonical());
+        let full: Vec<u8> = (0..INLINE).map(|i| u8::from(i + 1 == INLINE)).collect();
+        assert!(!Monomial(Repr::Heap { degree: 1, exps: full.into() }).is_canonical());
         let long: Vec<u8> = (0..=INLINE).map(|i| u8::from(i == INLINE)).collect();
         assert!(Monomial(Repr::Heap { degree: 1, exps: long.clone().into() }).is_canonical());
         let mut trailing = long;
