@@ -970,6 +970,29 @@ mod tests {
         Rational::new(n, d).unwrap()
     }
 
+    /// `is_canonical` must reject each broken invariant (it is what the property tests and the
+    /// debug assertions rely on).
+    #[test]
+    fn is_canonical_rejects_broken_term_lists() {
+        let (x, y) = (Monomial::from_exps(&[1]), Monomial::from_exps(&[0, 1]));
+        let ok = Poly { terms: vec![(x.clone(), r(1, 1)), (y.clone(), r(2, 1))] };
+        assert!(x > y && ok.is_canonical());
+        assert!(!Poly { terms: vec![(x.clone(), r(0, 1))] }.is_canonical(), "a zero coefficient");
+        assert!(
+            !Poly { terms: vec![(y.clone(), r(1, 1)), (x.clone(), r(1, 1))] }.is_canonical(),
+            "ascending"
+        );
+        assert!(!Poly { terms: vec![(x.clone(), r(1, 1)), (x.clone(), r(1, 1))] }.is_canonical(), "a repeat");
+        assert!(Poly { terms: vec![(x, r(1, 1))] }.is_canonical());
+    }
+
+    #[test]
+    fn checked_pow_allows_exactly_the_degree_limit() {
+        let p = q(0).add(&q(1));
+        assert_eq!(p.checked_pow(4, 4, 100).map(|p| p.total_degree()), Ok(4));
+        assert!(matches!(p.checked_pow(5, 4, 100), Err(LimitExceeded::Degree { limit: 4, needed: 5 })));
+    }
+
     fn mono(e: &[u8]) -> Monomial {
         Monomial::from_exps(e)
     }
