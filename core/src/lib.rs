@@ -3,8 +3,8 @@
 //! Quaternion → rotation-matrix kernels that were **verified while this crate compiled**: the
 //! `#[kernel]` macro replays the derivation of Annex A (DRDC-S TR 2005-228), checks that the
 //! claim it builds from holds, expands it into exact polynomials, optimises them into
-//! straight-line code and only then emits the function. A derivation that does not verify does
-//! not build.
+//! straight-line code and only then emits the function. A kernel whose claim does not hold, or
+//! whose derivation does not parse or type-check, does not build.
 //!
 //! ## Conventions
 //!

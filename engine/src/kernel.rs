@@ -3,7 +3,7 @@
 //! offending tokens.
 //!
 //! ```text
-//! #[kernel(claim = "(A.38)", form = "unit")]      ─▶ replay the derivation, find (A.38), check it
+//! #[kernel(claim = "(A.38)", form = "unit")]      ─▶ replay the derivation, checking only (A.38)
 //! pub fn rot<T: Real>(q: [T; 4]) -> [[T; 3]; 3];   ─▶ its lhs entries; the form: reduce under (A.4)
 //!                                                   ─▶ straight-line program, re-checked exactly
 //!                                                   ─▶ `#[doc] #[inline] pub fn rot… { let … }`
