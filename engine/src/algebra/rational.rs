@@ -592,6 +592,16 @@ mod tests {
         Rational::new(n, d).unwrap()
     }
 
+    #[test]
+    fn signs_and_big_conversion() {
+        assert!(r(1, 3).is_positive() && !r(0, 1).is_positive() && !r(-1, 3).is_positive());
+        assert!(r(-1, 3).is_negative() && !r(0, 1).is_negative());
+        assert_eq!(r(-6, 8).to_big(), BigRational::new(BigInt::from(-3), BigInt::from(4)));
+        let big = &Rational::from_i64(i64::MAX) * &Rational::from_i64(i64::MAX);
+        assert_eq!(big.to_big(), BigRational::from_integer(BigInt::from(i64::MAX) * BigInt::from(i64::MAX)));
+        assert_eq!(Rational::from_big(big.to_big()), big);
+    }
+
     fn big(s: &str) -> Rational {
         let (n, d) = s.split_once('/').unwrap_or((s, "1"));
         Rational::from_big(BigRational::new(n.parse().unwrap(), d.parse().unwrap()))
