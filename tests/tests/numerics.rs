@@ -7,9 +7,10 @@
 //! the homogeneous form. Every comparison prints its worst case with `eprintln!`
 //! (`cargo test -p versor-tests --test numerics -- --nocapture`).
 
-use nalgebra::{Matrix3, Quaternion, RealField, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use versor::batch::{self, MatSoa, QuatSoa};
 use versor::kernels;
+use versor_tests::{Float, Rng};
 
 // ---------------------------------------------------------------------------------------------
 // Tolerances, in ulps of the result's magnitude, chosen from the maxima this suite measures and
@@ -33,70 +34,7 @@ const N_RANDOM: usize = 100_000;
 const N_BATCH: usize = 10_000;
 
 // ---------------------------------------------------------------------------------------------
-// Scalars and data
-
-/// `f32` and `f64`, as the tests need them.
-trait Float: versor::Real + RealField + Copy + Into<f64> + std::fmt::Debug {
-    const NAME: &'static str;
-    const EPS: f64;
-    fn of(v: f64) -> Self;
-}
-
-impl Float for f32 {
-    const NAME: &'static str = "f32";
-    const EPS: f64 = f32::EPSILON as f64;
-    fn of(v: f64) -> Self {
-        v as f32
-    }
-}
-
-impl Float for f64 {
-    const NAME: &'static str = "f64";
-    const EPS: f64 = f64::EPSILON;
-    fn of(v: f64) -> Self {
-        v
-    }
-}
-
-/// The xorshift64* generator (Vigna), deterministic and dependency-free.
-struct XorShift64Star(u64);
-
-impl XorShift64Star {
-    fn new(seed: u64) -> Self {
-        Self(seed | 1)
-    }
-    fn next_u64(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform in [lo, hi).
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    /// A random unit quaternion `[w, x, y, z]`, normalised in f64: a random 4-vector with norm in
-    /// [0.1, 1] (rejection keeps the direction uniform), divided by its norm.
-    fn unit_quat(&mut self) -> [f64; 4] {
-        loop {
-            let v = [(); 4].map(|_| self.range(-1.0, 1.0));
-            let n2: f64 = v.iter().map(|c| c * c).sum();
-            if (0.01..=1.0).contains(&n2) {
-                let n = n2.sqrt();
-                return v.map(|c| c / n);
-            }
-        }
-    }
-    /// A random non-unit quaternion: a unit quaternion scaled by a random factor in [0.1, 10).
-    fn scaled_quat(&mut self) -> [f64; 4] {
-        let s = self.range(0.1, 10.0);
-        self.unit_quat().map(|c| c * s)
-    }
-}
+// Data (the scalars and the random stream are `versor_tests::{Float, Rng}`)
 
 fn cast<T: Float>(q: [f64; 4]) -> [T; 4] {
     q.map(T::of)
@@ -291,7 +229,7 @@ fn ulps_exact<T: Float>(a: [[T; 3]; 3], b: [[Dd; 3]; 3], scale: f64) -> f64 {
 /// Unit quaternions: versor's `rotation`, and the unit and normalised kernels, against nalgebra's
 /// `UnitQuaternion::to_rotation_matrix`, and each kernel against the exact value of its form.
 fn unit_agrees_with_nalgebra<T: Float>(seed: u64) {
-    let mut rng = XorShift64Star::new(seed);
+    let mut rng = Rng::new(seed);
     let name = T::NAME;
     let mut w_rotation = Worst::new(format!("{name} versor::rotation vs nalgebra"));
     let mut w_unit = Worst::new(format!("{name} rotation_unit vs nalgebra"));
@@ -322,7 +260,7 @@ fn unit_agrees_with_nalgebra<T: Float>(seed: u64) {
 /// rotation (relative to 1); versor's `rotation_homogeneous` and `rotation_of_any` wrappers too;
 /// and both kernels against the exact value.
 fn non_unit_agrees_with_nalgebra<T: Float>(seed: u64) {
-    let mut rng = XorShift64Star::new(seed);
+    let mut rng = Rng::new(seed);
     let name = T::NAME;
     let mut w_homogeneous = Worst::new(format!("{name} rotation_homogeneous vs |q|² nalgebra"));
     let mut w_homogeneous_na = Worst::new(format!("{name} versor::rotation_homogeneous vs |q|² nalgebra"));
@@ -364,7 +302,7 @@ fn non_unit_agrees_with_nalgebra<T: Float>(seed: u64) {
 /// `4 |δ|`. The bound is that plus `K_ORTHOGONAL` ulps for the kernel's rounding; both the raw
 /// maximum and the rounding part are printed.
 fn unit_is_orthogonal<T: Float>(seed: u64) {
-    let mut rng = XorShift64Star::new(seed);
+    let mut rng = Rng::new(seed);
     let name = T::NAME;
     let mut raw_orth = Worst::new(format!("{name} rotation_unit: |R Rᵀ − I| (raw, includes 4|δ|)"));
     let mut raw_det = Worst::new(format!("{name} rotation_unit: |det R − 1| (raw, includes 4|δ|)"));
@@ -576,7 +514,7 @@ fn edge_cases_f32() {
 
 #[test]
 fn q_and_minus_q_give_the_same_matrix_on_random_data() {
-    let mut rng = XorShift64Star::new(0x5eed_0007);
+    let mut rng = Rng::new(0x5eed_0007);
     for _ in 0..N_BATCH {
         let q = rng.scaled_quat();
         let neg = q.map(|c| -c);
@@ -591,7 +529,7 @@ fn q_and_minus_q_give_the_same_matrix_on_random_data() {
 
 #[test]
 fn scalar_last_and_scalar_first_entry_points_agree() {
-    let mut rng = XorShift64Star::new(0x5eed_0008);
+    let mut rng = Rng::new(0x5eed_0008);
     for _ in 0..N_BATCH {
         let [w, x, y, z] = rng.unit_quat();
         assert_eq!(versor::matrix_from_xyzw([x, y, z, w]), versor::matrix_from_wxyz([w, x, y, z]));
@@ -613,7 +551,7 @@ fn nalgebra_stores_ijkw() {
 
 /// The matrix rotates actively: `rotation(q) * v` is nalgebra's `q * v` (`q v q̄`).
 fn active_rotation<T: Float>(seed: u64) {
-    let mut rng = XorShift64Star::new(seed);
+    let mut rng = Rng::new(seed);
     let mut worst = Worst::new(format!("{} rotation(q) * v vs q * v", T::NAME));
     for _ in 0..N_BATCH {
         let q = cast::<T>(rng.unit_quat());
@@ -643,7 +581,7 @@ fn rotation_is_active_f32() {
 /// Hamilton's product: `R(p q) = R(p) R(q)` (the matrix of the product composes as maps).
 #[test]
 fn rotation_composes_with_hamilton_product() {
-    let mut rng = XorShift64Star::new(0x5eed_000b);
+    let mut rng = Rng::new(0x5eed_000b);
     let mut worst = Worst::new("f64 R(p q) vs R(p) R(q)");
     for _ in 0..N_BATCH {
         let (p, q) = (na_unit(rng.unit_quat()), na_unit(rng.unit_quat()));
@@ -717,7 +655,7 @@ fn same_bits<T: Float>(a: [[T; 3]; 3], b: [[T; 3]; 3]) -> bool {
 }
 
 fn batch_equals_kernel<T: Float>(seed: u64, unit: bool, aos: AosFn<T>, soa: SoaFn<T>, kernel: Kernel<T>) {
-    let mut rng = XorShift64Star::new(seed);
+    let mut rng = Rng::new(seed);
     let q: Vec<[T; 4]> =
         (0..N_BATCH).map(|_| cast(if unit { rng.unit_quat() } else { rng.scaled_quat() })).collect();
     let expect: Vec<_> = q.iter().map(|&q| kernel(q)).collect();
@@ -762,7 +700,7 @@ fn batches_equal_kernels<T: Float>(seed: u64) {
     );
 
     // Scalar last.
-    let mut rng = XorShift64Star::new(seed + 3);
+    let mut rng = Rng::new(seed + 3);
     let q: Vec<[T; 4]> = (0..N_BATCH).map(|_| cast(rng.unit_quat())).collect();
     let xyzw: Vec<[T; 4]> = q.iter().map(|&[w, x, y, z]| [x, y, z, w]).collect();
     let mut out = vec![[[T::of(0.0); 3]; 3]; N_BATCH];
@@ -801,7 +739,7 @@ fn batch_length_mismatch_is_an_error() {
 fn nalgebra_wrappers_are_relative_eq_to_nalgebra() {
     use approx::{assert_relative_eq, relative_eq};
     let eps = 4.0 * f64::EPSILON;
-    let mut rng = XorShift64Star::new(0xa99);
+    let mut rng = Rng::new(0xa99);
     for _ in 0..10_000 {
         let [w, x, y, z] = rng.unit_quat();
         let uq = UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z));

@@ -12,10 +12,9 @@
 //!   repeated pivot, a missing branch, pivots that do not sum to a constant, a right side that
 //!   needs q, a wrong signature — each rejected with an error on the offending tokens.
 
-use std::fmt::Debug;
-
 use nalgebra::{Matrix3, Quaternion, Rotation3, Unit, UnitQuaternion, Vector3};
 use versor::kernels::{quaternion_from_rotation, rotation_unit};
+use versor_tests::{Float, Rng};
 
 /// Random unit quaternions per precision.
 const N_RANDOM: usize = 100_000;
@@ -28,58 +27,7 @@ const K_ROUND_TRIP: f64 = 3.0;
 const K_EXACT: f64 = 1.0;
 
 // ---------------------------------------------------------------------------------------------
-// Scalars and data
-
-trait Float: versor::RealOrd + Copy + Into<f64> + Debug {
-    const NAME: &'static str;
-    const EPS: f64;
-    fn of(v: f64) -> Self;
-}
-
-impl Float for f32 {
-    const NAME: &'static str = "f32";
-    const EPS: f64 = f32::EPSILON as f64;
-    fn of(v: f64) -> Self {
-        v as f32
-    }
-}
-
-impl Float for f64 {
-    const NAME: &'static str = "f64";
-    const EPS: f64 = f64::EPSILON;
-    fn of(v: f64) -> Self {
-        v
-    }
-}
-
-/// The xorshift64* generator (Vigna), deterministic and dependency-free.
-struct Rng(u64);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        Self(seed | 1)
-    }
-    fn next_u64(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    /// Uniform in [−1, 1).
-    fn signed(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    /// A unit quaternion `[w, x, y, z]`, uniform on the sphere (rejection from the ball).
-    fn unit_quat(&mut self) -> [f64; 4] {
-        loop {
-            let q = [self.signed(), self.signed(), self.signed(), self.signed()];
-            let n2: f64 = q.iter().map(|x| x * x).sum();
-            if (1e-2..=1.0).contains(&n2) {
-                return q.map(|x| x / n2.sqrt());
-            }
-        }
-    }
-}
+// Data (the scalars and the random stream are `versor_tests::{Float, Rng}`)
 
 /// `|a − (±b)|`, the worst component, for the better sign.
 fn up_to_sign(a: [f64; 4], b: [f64; 4]) -> f64 {
