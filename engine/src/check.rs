@@ -552,7 +552,7 @@ mod tests {
         let p = v(0).mul(&v(0)).add(&v(1));
         let names = ["q1".to_string(), "x'2".to_string()];
         let unicode = show(&p, PolyStyle::Unicode, &names);
-        assert!(unicode.contains("q1") && unicode.contains("x'2") || unicode.contains("x′2"), "{unicode}");
+        assert!(unicode.contains("q1") && (unicode.contains("x'2") || unicode.contains("x′2")), "{unicode}");
         let latex = show(&p, PolyStyle::Latex, &names);
         assert!(latex.contains("q_{1}") || latex.contains("q_1"), "{latex}");
         assert_ne!(unicode, latex);

@@ -159,19 +159,30 @@ fn run(name: &str, source: &str, per_claim: usize) -> Tally {
     t
 }
 
+impl Tally {
+    /// Prints the counts and lists the equivalent and refuted mutants (`-- --nocapture`).
+    fn print(&self, name: &str) {
+        eprintln!(
+            "{name} mutants: {} generated, {} caught, {} refuted without a rational point, {} equivalent, {} unviable",
+            self.total,
+            self.caught,
+            self.refuted.len(),
+            self.equivalent.len(),
+            self.unviable
+        );
+        for e in &self.equivalent {
+            eprintln!("  equivalent: {name} {e}");
+        }
+        for e in &self.refuted {
+            eprintln!("  refuted without a rational point: {name} {e}");
+        }
+    }
+}
+
 #[test]
 fn every_claim_of_the_annex_rejects_its_mutants() {
     let t = run("annex-a.versor", ANNEX_A, usize::MAX);
-    eprintln!(
-        "annex mutants: {} generated, {} caught, {} equivalent, {} unviable",
-        t.total,
-        t.caught,
-        t.equivalent.len(),
-        t.unviable
-    );
-    for e in &t.equivalent {
-        eprintln!("  equivalent: {e}");
-    }
+    t.print("annex-a.versor");
     assert!(t.refuted.is_empty(), "every annex hypothesis has rational points: {t:?}");
     assert_eq!(t.caught + t.equivalent.len() + t.unviable, t.total);
     assert!(t.caught * 2 > t.total, "most mutants must be caught: {t:?}");
@@ -188,20 +199,7 @@ fn every_claim_of_the_convention_files_rejects_its_mutants() {
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let source = std::fs::read_to_string(&path).unwrap();
         let t = run(&name, &source, usize::MAX);
-        eprintln!(
-            "{name} mutants: {} generated, {} caught, {} refuted without a rational point, {} equivalent, {} unviable",
-            t.total,
-            t.caught,
-            t.refuted.len(),
-            t.equivalent.len(),
-            t.unviable
-        );
-        for e in &t.equivalent {
-            eprintln!("  equivalent: {name} {e}");
-        }
-        for e in &t.refuted {
-            eprintln!("  refuted without a rational point: {name} {e}");
-        }
+        t.print(&name);
         assert_eq!(t.caught + t.refuted.len() + t.equivalent.len() + t.unviable, t.total);
         assert!(t.total > 0 && t.caught * 2 > t.total, "{name}: most mutants must be caught: {t:?}");
         sum.total += t.total;
@@ -211,7 +209,7 @@ fn every_claim_of_the_convention_files_rejects_its_mutants() {
         sum.refuted.extend(t.refuted);
     }
     eprintln!(
-        "convention mutants: {} generated, {} caught, {} refuted without a rational point, {} equivalent, {} unviable",
+        "all convention files: {} generated, {} caught, {} refuted without a rational point, {} equivalent, {} unviable",
         sum.total,
         sum.caught,
         sum.refuted.len(),
