@@ -56,4 +56,6 @@ pub fn read_source(path: &std::path::Path, limits: &Limits) -> Result<String, St
     })
 }
 pub mod codegen;
+#[doc(hidden)]
+pub mod fuzzing;
 pub mod kernel;

@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use versor_engine::Limits;
+use versor_engine::fuzzing::{parse_target, replay_target};
 
 /// The files under `engine/fuzz/<dir>/<target>/`, sorted.
 fn inputs(dir: &str, target: &str) -> Vec<PathBuf> {
@@ -15,30 +15,6 @@ fn inputs(dir: &str, target: &str) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = entries.map(|e| e.unwrap().path()).filter(|p| p.is_file()).collect();
     files.sort();
     files
-}
-
-/// What `fuzz_targets/parse.rs` checks: no panic, every diagnostic inside the text.
-fn parse_target(src: &str) {
-    let (_, diags) = versor_engine::syntax::parse(src, &Limits::default());
-    for d in &diags {
-        assert!(d.span.start <= d.span.end && d.span.end as usize <= src.len());
-        assert!(src.is_char_boundary(d.span.start as usize) && src.is_char_boundary(d.span.end as usize));
-    }
-}
-
-/// What `fuzz_targets/replay.rs` checks: parse + check under tight limits, and both reports
-/// render, without a panic.
-fn replay_target(src: &str) {
-    let limits = Limits {
-        max_terms: 20_000,
-        max_degree: 24,
-        max_groebner_steps: 20_000,
-        max_exponent: 12,
-        ..Limits::default()
-    };
-    let r = versor_engine::replay("fuzz.versor", src, &limits);
-    assert!(!versor_engine::report::text::render(&r, true).is_empty());
-    assert!(!versor_engine::report::json::render(&r).is_empty());
 }
 
 fn run(target: &str, check: fn(&str)) -> usize {

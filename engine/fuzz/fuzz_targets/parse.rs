@@ -4,9 +4,7 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(src) = std::str::from_utf8(data) else { return };
-    let (_, diags) = versor_engine::syntax::parse(src, &versor_engine::Limits::default());
-    for d in &diags {
-        assert!(d.span.end as usize <= src.len() && src.is_char_boundary(d.span.start as usize));
+    if let Ok(src) = std::str::from_utf8(data) {
+        versor_engine::fuzzing::parse_target(src);
     }
 });
