@@ -297,60 +297,43 @@ pub trait Stream: Real + sealed::Sealed {
     unsafe fn stream_block(dst: *mut Self, src: &[Self; BLOCK]);
 }
 
-impl Stream for f32 {
-    #[inline(always)]
-    unsafe fn stream_block(dst: *mut f32, src: &[f32; BLOCK]) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use core::arch::x86_64::{_mm_loadu_ps, _mm_stream_ps, _mm_stream_si32};
-            // SAFETY: the caller guarantees `dst[..BLOCK]` is writable and aligned for `f32`;
-            // `movntps` is only used on a 16-byte aligned `dst`; SSE is in the x86_64 baseline.
-            unsafe {
-                if dst.addr() % 16 == 0 {
-                    for k in 0..BLOCK / 4 {
-                        _mm_stream_ps(dst.add(4 * k), _mm_loadu_ps(src.as_ptr().add(4 * k)));
+/// `Stream` for one float type: `$wide` 16-byte streaming stores of `$lanes` lanes when `dst` is
+/// 16-byte aligned, else `$scalar` (`movnti`) of the bits as `$int`.
+macro_rules! stream_impl {
+    ($t:ty, $lanes:literal, $load:ident, $wide:ident, $scalar:ident, $int:ty) => {
+        impl Stream for $t {
+            #[inline(always)]
+            unsafe fn stream_block(dst: *mut $t, src: &[$t; BLOCK]) {
+                #[cfg(target_arch = "x86_64")]
+                {
+                    use core::arch::x86_64::{$load, $scalar, $wide};
+                    // SAFETY: the caller guarantees `dst[..BLOCK]` is writable and aligned for
+                    // the type; the wide stores are only used on a 16-byte aligned `dst`; SSE and
+                    // SSE2 are in the x86_64 baseline.
+                    unsafe {
+                        if dst.addr() % 16 == 0 {
+                            for k in 0..BLOCK / $lanes {
+                                $wide(dst.add($lanes * k), $load(src.as_ptr().add($lanes * k)));
+                            }
+                        } else {
+                            for (k, v) in src.iter().enumerate() {
+                                $scalar(dst.add(k).cast::<$int>(), v.to_bits() as $int);
+                            }
+                        }
                     }
-                } else {
-                    for (k, v) in src.iter().enumerate() {
-                        _mm_stream_si32(dst.add(k).cast::<i32>(), v.to_bits() as i32);
-                    }
+                }
+                #[cfg(not(target_arch = "x86_64"))]
+                // SAFETY: the caller guarantees `dst[..BLOCK]` is writable and aligned.
+                unsafe {
+                    core::ptr::copy_nonoverlapping(src.as_ptr(), dst, BLOCK)
                 }
             }
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        // SAFETY: the caller guarantees `dst[..BLOCK]` is writable and aligned.
-        unsafe {
-            core::ptr::copy_nonoverlapping(src.as_ptr(), dst, BLOCK)
-        }
-    }
+    };
 }
 
-impl Stream for f64 {
-    #[inline(always)]
-    unsafe fn stream_block(dst: *mut f64, src: &[f64; BLOCK]) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use core::arch::x86_64::{_mm_loadu_pd, _mm_stream_pd, _mm_stream_si64};
-            // SAFETY: as for `f32`; SSE2 is in the x86_64 baseline.
-            unsafe {
-                if dst.addr() % 16 == 0 {
-                    for k in 0..BLOCK / 2 {
-                        _mm_stream_pd(dst.add(2 * k), _mm_loadu_pd(src.as_ptr().add(2 * k)));
-                    }
-                } else {
-                    for (k, v) in src.iter().enumerate() {
-                        _mm_stream_si64(dst.add(k).cast::<i64>(), v.to_bits() as i64);
-                    }
-                }
-            }
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        // SAFETY: the caller guarantees `dst[..BLOCK]` is writable and aligned.
-        unsafe {
-            core::ptr::copy_nonoverlapping(src.as_ptr(), dst, BLOCK)
-        }
-    }
-}
+stream_impl!(f32, 4, _mm_loadu_ps, _mm_stream_ps, _mm_stream_si32, i32);
+stream_impl!(f64, 2, _mm_loadu_pd, _mm_stream_pd, _mm_stream_si64, i64);
 
 /// The SoA loop with streaming stores: plain stores up to the first 64-byte boundary of `m[0]`,
 /// then blocks of [`BLOCK`] elements computed into a buffer and streamed out array by array
