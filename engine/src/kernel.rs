@@ -568,20 +568,30 @@ pub fn generate(
         ops,
         written,
     });
+    let item = function_item(&func, &docs, track, quote!(#(#bind)* #body));
+    Ok(Kernel { name: sig.ident.to_string(), item, ops, form, claim: label, derivation: name, hypotheses })
+}
+
+/// The generated function: the user's attributes, the generated docs, `#[inline]`, the user's
+/// signature, and a body that first tracks the derivation file (so editing it rebuilds).
+fn function_item(
+    func: &syn::ForeignItemFn,
+    docs: &[String],
+    track: Option<PathBuf>,
+    body: TokenStream,
+) -> TokenStream {
     let track = track.map(track_file);
-    let (attrs, vis) = (&func.attrs, &func.vis);
-    let item = quote! {
+    let (attrs, vis, sig) = (&func.attrs, &func.vis, &func.sig);
+    quote! {
         #(#attrs)*
         #(#[doc = #docs])*
         #[inline]
         #[allow(clippy::all)]
         #vis #sig {
             #track
-            #(#bind)*
             #body
         }
-    };
-    Ok(Kernel { name: sig.ident.to_string(), item, ops, form, claim: label, derivation: name, hypotheses })
+    }
 }
 
 /// A claim that holds, as the kernel builds from it: its first link.

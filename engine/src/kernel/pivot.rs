@@ -19,8 +19,8 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::{
-    Claim, Errs, Input, Kernel, KernelArgs, KernelError, Signature, bindings, find_claim, input_doc,
-    scalar_kind, signature, track_file, verify_outputs,
+    Claim, Errs, Input, Kernel, KernelArgs, KernelError, Signature, bindings, find_claim, function_item,
+    input_doc, scalar_kind, signature, verify_outputs,
 };
 use crate::algebra::{Poly, PolyStyle, Rational, Var};
 use crate::check::show;
@@ -296,25 +296,17 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         costs: &costs,
         worst: ops,
     });
-    let track = errs.track.clone().map(track_file);
-    let (attrs, vis) = (&func.attrs, &func.vis);
-    let item = quote! {
-        #(#attrs)*
-        #(#[doc = #docs])*
-        #[inline]
-        #[allow(clippy::all)]
-        #vis #sig {
-            #track
-            #(#bind)*
-            #(#common_stmts)*
-            // The largest pivot, ties to the lower k; a NaN compares false and picks some branch.
-            let (pick01, max01) = if #t1 > #t0 { (1usize, #t1) } else { (0usize, #t0) };
-            let (pick23, max23) = if #t3 > #t2 { (3usize, #t3) } else { (2usize, #t2) };
-            match if max23 > max01 { pick23 } else { pick01 } {
-                #(#arms)*
-            }
+    let body = quote! {
+        #(#bind)*
+        #(#common_stmts)*
+        // The largest pivot, ties to the lower k; a NaN compares false and picks some branch.
+        let (pick01, max01) = if #t1 > #t0 { (1usize, #t1) } else { (0usize, #t0) };
+        let (pick23, max23) = if #t3 > #t2 { (3usize, #t3) } else { (2usize, #t2) };
+        match if max23 > max01 { pick23 } else { pick01 } {
+            #(#arms)*
         }
     };
+    let item = function_item(func, &docs, errs.track.clone(), body);
     let labels: Vec<String> = branches.iter().map(|b| b.claim.label.clone()).collect();
     Ok(Kernel {
         name: sig.ident.to_string(),
