@@ -744,6 +744,10 @@ mod tests {
         assert_eq!(r(-7, 2).to_f64(), -3.5);
         assert_eq!(r(i64::MAX, 1).to_f64(), 2f64.powi(63));
         assert_eq!(big("1/100000000000000000000").to_f64(), 1e-20);
+        // A denominator past 2^53 is not exact in f64, so dividing two f64s would round twice:
+        // 1/(2^53 + 1) would come out as 2^-53, one ulp above the correctly rounded value.
+        let past_exact = r(1, (1 << 53) + 1).to_f64();
+        assert_eq!(past_exact, f64::from_bits(2f64.powi(-53).to_bits() - 1));
         assert_eq!(r(12, 1).as_i64(), Some(12));
         assert_eq!(r(1, 2).as_i64(), None);
         assert_eq!(big("100000000000000000000").as_i64(), None);
