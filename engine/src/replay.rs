@@ -1024,11 +1024,14 @@ impl<'s> Replayer<'s> {
                     }
                 }
             }
+            // A grouping that cannot be evaluated (a limit, or a printed form that only parsed
+            // after repairs) gives no evidence either way: the chain is not reported.
+            if values.len() != gs.len() {
+                continue;
+            }
             let bounds = bounds(self.limits);
-            let agree = values.len() == gs.len()
-                && values
-                    .windows(2)
-                    .all(|w| w[0].residual(&w[1], bounds).is_ok_and(|r| r.iter().all(Poly::is_zero)));
+            let agree =
+                values.windows(2).all(|w| w[0].residual(&w[1], bounds).is_ok_and(|r| r.iter().all(Poly::is_zero)));
             out.push(ChainReport {
                 span: e.span,
                 text: self.text(e.span).to_string(),
@@ -1043,37 +1046,52 @@ impl<'s> Replayer<'s> {
     fn printed(&mut self, e: &ast::Erratum) -> ErratumReport {
         let mut evidence: Vec<Evidence> =
             e.printed_diagnostics.iter().cloned().map(Evidence::Diagnostic).collect();
-        if evidence.is_empty() {
-            if let Some(stmt) = &e.printed {
-                let chain: Vec<ast::Expr> = match &stmt.kind {
-                    ast::StmtKind::Claim(c) => c.clone(),
-                    ast::StmtKind::Let { chain, .. } => chain.clone(),
-                    ast::StmtKind::Assume { lhs, rhs } | ast::StmtKind::LetSuchThat { lhs, rhs, .. } => {
-                        vec![lhs.clone(), rhs.clone()]
-                    }
-                    _ => Vec::new(),
-                };
-                let before = self.diags.len();
-                let mut sink = Vec::new();
-                let links = self.links(&chain, &mut sink, false);
-                debug_assert_eq!(self.diags.len(), before);
-                let mut seen: Vec<Diagnostic> = Vec::new();
-                for d in sink {
-                    // Ambiguity warnings become ambiguity evidence below, with their readings; an
-                    // expression shared by two links reports its error once.
-                    if (d.code != "ambiguous" || d.is_error()) && !seen.contains(&d) {
-                        seen.push(d.clone());
-                        evidence.push(Evidence::Diagnostic(d));
-                    }
+        let chain: Vec<ast::Expr> = match e.printed.as_ref().map(|stmt| &stmt.kind) {
+            Some(ast::StmtKind::Claim(c)) => c.clone(),
+            Some(ast::StmtKind::Let { chain, .. }) => chain.clone(),
+            Some(ast::StmtKind::Assume { lhs, rhs } | ast::StmtKind::LetSuchThat { lhs, rhs, .. }) => {
+                vec![lhs.clone(), rhs.clone()]
+            }
+            _ => Vec::new(),
+        };
+        if !evidence.is_empty() {
+            // The printed form parsed only after the repairs its diagnostics describe, so its
+            // verdict says nothing about what was printed. Its unbracketed × chains are still
+            // printed text, and each is evidence of its own.
+            for pair in chain.windows(2) {
+                evidence.extend(self.chain_reports(&pair[0], &pair[1]).into_iter().map(Evidence::Ambiguous));
+            }
+        } else {
+            let before = self.diags.len();
+            let mut sink = Vec::new();
+            let links = self.links(&chain, &mut sink, false);
+            debug_assert_eq!(self.diags.len(), before);
+            let mut seen: Vec<Diagnostic> = Vec::new();
+            for d in sink {
+                // Ambiguity warnings become ambiguity evidence below, with their readings; an
+                // expression shared by two links reports its error once.
+                if (d.code != "ambiguous" || d.is_error()) && !seen.contains(&d) {
+                    seen.push(d.clone());
+                    evidence.push(Evidence::Diagnostic(d));
                 }
-                for (n, link) in links.iter().enumerate() {
-                    evidence.extend(link.chains.iter().cloned().map(Evidence::Ambiguous));
-                    if !link.verdict.holds() {
-                        evidence.push(Evidence::Fails { link: n, verdict: link.verdict.clone() });
-                    }
+            }
+            for (n, link) in links.iter().enumerate() {
+                evidence.extend(link.chains.iter().cloned().map(Evidence::Ambiguous));
+                if !link.verdict.holds() {
+                    evidence.push(Evidence::Fails { link: n, verdict: link.verdict.clone() });
                 }
             }
         }
+        // A chain in an expression shared by two links is one piece of evidence.
+        let mut chain_spans = Vec::new();
+        evidence.retain(|ev| match ev {
+            Evidence::Ambiguous(c) if chain_spans.contains(&c.span) => false,
+            Evidence::Ambiguous(c) => {
+                chain_spans.push(c.span);
+                true
+            }
+            _ => true,
+        });
         if evidence.is_empty() {
             self.diags.push(
                 Diagnostic::warning(

@@ -115,7 +115,8 @@ fn the_errata_are_found_by_checking() {
     assert_eq!(kinds("A.8"), ["type"]);
     assert_eq!(kinds("A.10"), ["type"]);
     assert_eq!(kinds("A.12"), ["name"]);
-    assert!(kinds("A.23").contains(&"syntax".to_string()));
+    // Both of (A.23)'s defects: the stray `)`, and the × chain in the form read past it.
+    assert_eq!(kinds("A.23"), ["syntax", "chain agree=true"]);
     assert_eq!(kinds("A.24"), ["chain agree=true"]);
     assert_eq!(kinds("A.30"), ["chain agree=true"]);
     assert!(kinds("A.28").iter().all(|k| k == "type"));
