@@ -1030,8 +1030,9 @@ impl<'s> Replayer<'s> {
                 continue;
             }
             let bounds = bounds(self.limits);
-            let agree =
-                values.windows(2).all(|w| w[0].residual(&w[1], bounds).is_ok_and(|r| r.iter().all(Poly::is_zero)));
+            let agree = values
+                .windows(2)
+                .all(|w| w[0].residual(&w[1], bounds).is_ok_and(|r| r.iter().all(Poly::is_zero)));
             out.push(ChainReport {
                 span: e.span,
                 text: self.text(e.span).to_string(),
