@@ -753,6 +753,8 @@ mod tests {
         assert_eq!(big("100000000000000000000").as_i64(), None);
         assert_eq!(r(-3, 6).numer_denom(), (BigInt::from(-1), BigInt::from(2)));
         assert_eq!(format!("{:?}", r(-5, 1)), "-5");
+        assert_eq!(Rational::from(-7), r(-7, 1));
+        assert_eq!(Rational::from(i64::MIN), r(i64::MIN, 1));
     }
 
     #[test]
@@ -774,6 +776,7 @@ mod tests {
         for (i, a) in sorted.iter().enumerate() {
             for (j, b) in sorted.iter().enumerate() {
                 assert_eq!(a.cmp(b), i.cmp(&j), "{a} vs {b}");
+                assert_eq!(a.partial_cmp(b), Some(i.cmp(&j)), "{a} vs {b}");
             }
         }
     }
