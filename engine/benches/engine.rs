@@ -47,6 +47,10 @@ fn benches(c: &mut Criterion) {
     g.bench_function("annex-a: parse + check every equation", |b| {
         b.iter(|| black_box(replay("annex-a.versor", black_box(ANNEX_A), &limits)))
     });
+    // The front end alone, to split the replay's time between reading and checking.
+    g.bench_function("annex-a: parse only", |b| {
+        b.iter(|| black_box(versor_engine::syntax::parse(black_box(ANNEX_A), &limits)))
+    });
     g.finish();
 
     let mut g = c.benchmark_group("growth: R(q1∘…∘qn) = R(q1)⋯R(qn)");

@@ -20,6 +20,7 @@ use versor_engine::check::Verdict;
 use versor_engine::replay::Replay;
 use versor_engine::value::Value;
 use versor_engine::{Limits, replay};
+use versor_tests::Rng;
 
 /// Random points per derivation file, and random inputs per kernel test.
 const N_RANDOM: usize = 1_000;
@@ -239,50 +240,30 @@ fn the_kernel_claims_have_the_verdicts_the_kernels_rely_on() {
 // ---------------------------------------------------------------------------------------------
 // Random inputs
 
-/// The xorshift64* generator (Vigna), deterministic and dependency-free.
-struct Rng(u64);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        Self(seed | 1)
-    }
-    fn next_u64(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    /// A unit quaternion, uniform on the sphere (rejection from the ball).
-    fn unit_quat(&mut self) -> Quaternion<f64> {
-        loop {
-            let q = Quaternion::new(
-                self.range(-1.0, 1.0),
-                self.range(-1.0, 1.0),
-                self.range(-1.0, 1.0),
-                self.range(-1.0, 1.0),
-            );
-            let n2 = q.norm_squared();
-            if (1e-2..=1.0).contains(&n2) {
-                return q / n2.sqrt();
-            }
-        }
-    }
+/// Draws in nalgebra's types from the test crate's shared xorshift64* stream.
+trait Draws {
+    /// A unit quaternion, uniform on the sphere.
+    fn unit_quaternion(&mut self) -> Quaternion<f64>;
     /// A quaternion of norm in [0.25, 2).
+    fn any_quat(&mut self) -> Quaternion<f64>;
+    fn vec3(&mut self) -> Vector3<f64>;
+    fn axis(&mut self) -> Unit<Vector3<f64>>;
+    fn angle(&mut self) -> f64;
+}
+
+impl Draws for Rng {
+    fn unit_quaternion(&mut self) -> Quaternion<f64> {
+        let [w, x, y, z] = self.unit_quat();
+        Quaternion::new(w, x, y, z)
+    }
     fn any_quat(&mut self) -> Quaternion<f64> {
-        self.unit_quat() * self.range(0.25, 2.0)
+        self.unit_quaternion() * self.range(0.25, 2.0)
     }
     fn vec3(&mut self) -> Vector3<f64> {
         Vector3::new(self.range(-2.0, 2.0), self.range(-2.0, 2.0), self.range(-2.0, 2.0))
     }
     fn axis(&mut self) -> Unit<Vector3<f64>> {
-        let q = self.unit_quat();
+        let q = self.unit_quaternion();
         Unit::new_normalize(q.imag() + Vector3::new(1e-3, 0.0, 0.0))
     }
     fn angle(&mut self) -> f64 {
@@ -432,7 +413,11 @@ struct QuatInputs {
 /// unit and non-unit ones.
 fn quat_inputs(rng: &mut Rng, n: usize, hyps: &[String], unit: &str) -> QuatInputs {
     let general = !hyps.iter().any(|h| h == unit) && n % 2 == 1;
-    let (q, p) = if general { (rng.any_quat(), rng.any_quat()) } else { (rng.unit_quat(), rng.unit_quat()) };
+    let (q, p) = if general {
+        (rng.any_quat(), rng.any_quat())
+    } else {
+        (rng.unit_quaternion(), rng.unit_quaternion())
+    };
     QuatInputs { q, p, v: rng.vec3(), v0: rng.range(-2.0, 2.0) }
 }
 
@@ -907,7 +892,7 @@ fn hard_rotations() -> Vec<UnitQuaternion<f64>> {
 fn shepperd_branches_match_nalgebra_from_rotation_matrix() {
     let mut rng = Rng::new(0x5E99);
     let mut cases: Vec<UnitQuaternion<f64>> =
-        (0..N_KERNEL).map(|_| UnitQuaternion::new_unchecked(rng.unit_quat())).collect();
+        (0..N_KERNEL).map(|_| UnitQuaternion::new_unchecked(rng.unit_quaternion())).collect();
     cases.extend(hard_rotations());
     for uq in cases {
         let rotation = uq.to_rotation_matrix();
@@ -1045,7 +1030,7 @@ fn rotate_unit_matches_nalgebra() {
         assert!(close3(got, &(m * v), v.amax(), 1e-14), "{uq:?} * {v:?}: versor {got:?}, matrix {:?}", m * v);
     };
     for _ in 0..N_KERNEL {
-        let uq = UnitQuaternion::new_unchecked(rng.unit_quat());
+        let uq = UnitQuaternion::new_unchecked(rng.unit_quaternion());
         check(&uq, rng.vec3());
         // −q is the same rotation.
         check(&UnitQuaternion::new_unchecked(-uq.into_inner()), rng.vec3());
@@ -1065,7 +1050,7 @@ fn rotate_unit_matches_nalgebra() {
     // The passive map (JPL's C(q) v, MATLAB's DCM, nalgebra's inverse_transform_vector) is the
     // rotation by the conjugate, (C.10), (C.19).
     for _ in 0..N_RANDOM {
-        let uq = UnitQuaternion::new_unchecked(rng.unit_quat());
+        let uq = UnitQuaternion::new_unchecked(rng.unit_quaternion());
         let v = rng.vec3();
         let c = uq.conjugate();
         let got = versor::rotate::rotate_unit(wxyz(c.as_ref()), [v.x, v.y, v.z]);
@@ -1083,7 +1068,7 @@ fn rotate_unit_matches_nalgebra() {
 fn rotate_unit_is_not_a_rotation_for_non_unit_input() {
     let mut rng = Rng::new(0x1107);
     for _ in 0..N_RANDOM {
-        let q = rng.unit_quat() * rng.range(1.1, 2.0);
+        let q = rng.unit_quaternion() * rng.range(1.1, 2.0);
         let v = rng.vec3();
         let t_form = versor::rotate::rotate_unit(wxyz(&q), [v.x, v.y, v.z]);
         // Exactly what (RV.6) says: R v + (1 − |q|²) v, which is nalgebra's t-form on the
@@ -1114,7 +1099,7 @@ fn rotate_matches_nalgebra_for_any_quaternion() {
     };
     for _ in 0..N_KERNEL {
         check(rng.any_quat(), rng.vec3());
-        check(rng.unit_quat(), rng.vec3());
+        check(rng.unit_quaternion(), rng.vec3());
     }
     for uq in hard_rotations() {
         for scale in [1.0, 1e-5, 3.0, 1e5] {

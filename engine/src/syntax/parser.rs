@@ -392,6 +392,18 @@ impl<'a> Parser<'a> {
         t
     }
 
+    /// Moves past the current token and takes its text (a name, number, string or label; empty
+    /// for any other) without copying it. The cursor never moves back, and what looks behind it
+    /// (an overline after a name) reads only the kind of token, which stays.
+    fn bump_text(&mut self) -> String {
+        let t = &mut self.toks[self.pos];
+        self.pos += 1;
+        match &mut t.kind {
+            Tok::Name(s) | Tok::Num(s) | Tok::Str(s) | Tok::Label(s) => std::mem::take(s),
+            _ => String::new(),
+        }
+    }
+
     fn eat(&mut self, kind: &Tok) -> Option<Span> {
         self.is(kind).then(|| self.bump().span)
     }

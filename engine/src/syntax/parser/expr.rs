@@ -325,9 +325,8 @@ impl Parser<'_> {
         let call = self.nth(1).is_some_and(|n| n.kind == Tok::Open(Bracket::Paren) && !n.space_before);
         let span = t.span;
         match &t.kind {
-            Tok::Num(n) => {
-                let kind = ExprKind::Num(n.clone());
-                self.bump();
+            Tok::Num(_) => {
+                let kind = ExprKind::Num(self.bump_text());
                 Ok(Self::leaf(kind, span))
             }
             Tok::Name(n) if call && BUILTINS.contains(&n.as_str()) => {
@@ -339,9 +338,8 @@ impl Parser<'_> {
                 let func = Ident { name: kw.as_str().to_string(), span };
                 self.call(func)
             }
-            Tok::Name(n) => {
-                let ident = Ident { name: n.clone(), span };
-                self.bump();
+            Tok::Name(_) => {
+                let ident = Ident { name: self.bump_text(), span };
                 Ok(Self::leaf(ExprKind::Name(ident), span))
             }
             Tok::Kw(kw) if !matches!(kw, Kw::Dot | Kw::Cross) => {
