@@ -184,6 +184,8 @@ fn names_are_canonical() {
     check("q₀ = q_0 = q0", "(claim q0 q0 q0)");
     check("x′₁ = x'_1 = x_1' = x'1 = x′_1", "(claim x'1 x'1 x'1 x'1 x'1)");
     check("x'' = x′′", "(claim x'' x'')");
+    // Primes on both sides of a subscript all go before it.
+    check("x'₁′ = x''1 = x′_12′′", "(claim x''1 x''1 x'''12)");
     check("**x**' = 𝐱' = 𝐱′", "(claim 𝐱' 𝐱' 𝐱')");
     check("**q** = 𝐪", "(claim 𝐪 𝐪)");
     check("**Q**₀ = 𝐐0", "(claim 𝐐0 𝐐0)");

@@ -254,7 +254,8 @@ pub(crate) fn lex(src: &str, range: std::ops::Range<usize>, limits: &Limits, lab
         end: range.end,
         limits,
         labels,
-        toks: Vec::new(),
+        // About one token per four bytes in derivations as written; growing past that is rare.
+        toks: Vec::with_capacity(range.len() / 4 + 1),
         space: true,
         line_start: true,
         line_has_content: false,
@@ -414,7 +415,8 @@ impl<'a> Lexer<'a> {
     /// bold and plain letters ends the name: `R𝐱'` is `R 𝐱'` (a matrix times a vector), as
     /// printed, never one name.
     fn name(&mut self, start: usize) {
-        let mut letters = String::new();
+        // Room for the usual name, `x'0` or `𝐪`, with its primes and subscript: one allocation.
+        let mut letters = String::with_capacity(12);
         let bold = self.peek().is_some_and(is_bold);
         let same = |c: char| is_letter(c) && is_bold(c) == bold;
         while let Some(c) = self.peek() {
@@ -453,25 +455,28 @@ impl<'a> Lexer<'a> {
     /// spelling (primes as `'`, then ASCII digits) to `name`. True if there were none.
     fn primes_and_subscript(&mut self, name: &mut String) -> bool {
         let before = self.pos;
-        let mut primes = self.primes();
-        let mut digits = String::new();
+        let primes = self.primes();
+        name.extend(std::iter::repeat_n('\'', primes));
+        // The subscript goes straight into `name`; primes written after it move before it.
+        let digits_at = name.len();
         match self.peek() {
-            Some(c) if c.is_ascii_digit() => self.ascii_digits(&mut digits),
+            Some(c) if c.is_ascii_digit() => self.ascii_digits(name),
             Some('_') if self.peek_at(self.pos + 1).is_some_and(|c| c.is_ascii_digit()) => {
                 self.pos += 1;
-                self.ascii_digits(&mut digits);
+                self.ascii_digits(name);
             }
             Some(c) if subscript_digit(c).is_some() => {
                 while let Some(d) = self.peek().and_then(subscript_digit) {
-                    digits.push(d);
+                    name.push(d);
                     self.pos += '₀'.len_utf8();
                 }
             }
             _ => {}
         }
-        primes += self.primes();
-        name.extend(std::iter::repeat_n('\'', primes));
-        name.push_str(&digits);
+        let late = self.primes();
+        if late > 0 {
+            name.insert_str(digits_at, &"'".repeat(late));
+        }
         self.pos == before
     }
 
