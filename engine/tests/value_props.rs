@@ -224,6 +224,15 @@ fn products_are_checked_against_the_degree_limit() {
 }
 
 #[test]
+fn a_scalar_inverse_swaps_numerator_and_denominator() {
+    // 1/(n/d) is d/n exactly. Going through the quaternion formula q̄/|q|² would give the same
+    // value as n·d/n², with a denominator of twice the degree.
+    let s = operand(0, Shape::Scalar, false);
+    let inv = s.inverse(WIDE).unwrap();
+    assert_eq!((&inv.num[0], &inv.den), (&s.den, &s.num[0]));
+}
+
+#[test]
 fn constructors_and_shapes() {
     let x = vec![Rational::zero(); 30];
     let identity = eval(&Value::identity(), &x);
