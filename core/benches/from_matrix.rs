@@ -1,7 +1,9 @@
 //! Matrix → quaternion, side by side on one slice of rotation matrices: versor's pivoting kernel
 //! `kernels::quaternion_from_rotation` (Shepperd's method, generated from shepperd.versor),
 //! nalgebra's `UnitQuaternion::from_rotation_matrix` and glam's `Quat::from_mat3` (both also
-//! Shepperd-style four-branch conversions), each in an AoS loop over the same rotations.
+//! Shepperd-style four-branch conversions), each in an AoS loop over the same rotations, and
+//! versor's batch functions `batch::quaternion_from_rotation_aos` and `_soa` (the same kernel;
+//! the SoA input is the same matrices, one array per entry).
 //!
 //! The rotations are random, so each of the four branches is taken about a quarter of the time
 //! and the branch predictor cannot learn the choice (as for any of the three).
@@ -108,6 +110,34 @@ fn group<T: Scalar>(c: &mut Criterion, n: usize) {
             for (q, m) in black_box(&mut out).iter_mut().zip(black_box(&rows)) {
                 *q = versor::kernels::quaternion_from_rotation(*m);
             }
+        })
+    });
+    g.bench_function("versor_batch_aos", |b| {
+        b.iter(|| versor::batch::quaternion_from_rotation_aos(black_box(&rows), black_box(&mut out)).unwrap())
+    });
+    // The thirteen SoA arrays in one buffer, array k skewed by 48·k elements: arrays of 1,024
+    // elements would otherwise all start at one offset modulo 4 KiB and alias in L1 (see the
+    // performance notes of `versor::batch`).
+    let mut soa = vec![T::default(); 13 * (n + 48 * 13)];
+    let mut arrays: Vec<&mut [T]> = Vec::new();
+    let mut rest = &mut soa[..];
+    for k in 0..13 {
+        let (skewed, tail) = rest.split_at_mut(n + 48 * k);
+        arrays.push(&mut skewed[48 * k..]);
+        rest = tail;
+    }
+    let mut outs = arrays.split_off(9);
+    for (k, a) in arrays.iter_mut().enumerate() {
+        for (v, r) in a.iter_mut().zip(&rows) {
+            *v = r[k / 3][k % 3];
+        }
+    }
+    g.bench_function("versor_batch_soa", |b| {
+        b.iter(|| {
+            let m = versor::batch::MatSoaRef { m: std::array::from_fn(|k| &*arrays[k]) };
+            let [w, x, y, z] = &mut outs[..] else { unreachable!("four output arrays") };
+            let out = versor::batch::QuatSoaMut { w, x, y, z };
+            versor::batch::quaternion_from_rotation_soa(black_box(m), out).unwrap()
         })
     });
     g.bench_function("nalgebra_from_rotation_matrix", |b| {

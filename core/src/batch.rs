@@ -12,6 +12,9 @@
 //! - the same SoA loops with **streaming** (non-temporal) stores for `f32` and `f64` ([`Stream`]):
 //!   [`rotation_unit_soa_stream`], [`rotation_normalised_soa_stream`],
 //!   [`rotation_homogeneous_soa_stream`], for batches far larger than the last-level cache;
+//! - the other direction, rotation matrices to unit quaternions with the pivoting
+//!   [`kernels::quaternion_from_rotation`]: [`quaternion_from_rotation_aos`] and, over
+//!   [`MatSoaRef`] into [`QuatSoaMut`], [`quaternion_from_rotation_soa`];
 //! - [`LengthMismatch`], the only error: every function checks all lengths first and returns it
 //!   without writing anything; none of them panics.
 //!
@@ -42,7 +45,7 @@
 
 use core::fmt;
 
-use crate::{Real, kernels};
+use crate::{Real, RealOrd, kernels};
 
 /// The error of every batch function: two of its slices differ in length.
 ///
@@ -89,6 +92,28 @@ pub struct QuatSoa<'a, T> {
 pub struct MatSoa<'a, T> {
     /// The nine entries, row-major: `m[0]` = (0,0), `m[1]` = (0,1), …, `m[8]` = (2,2).
     pub m: [&'a mut [T]; 9],
+}
+
+/// A batch of 3 × 3 matrices to read, as a structure of arrays: entry `(i, j)` of matrix `e` is
+/// `m[3 * i + j][e]`, as in [`MatSoa`]. All nine slices must have the same length.
+#[derive(Debug, Clone, Copy)]
+pub struct MatSoaRef<'a, T> {
+    /// The nine entries, row-major: `m[0]` = (0,0), `m[1]` = (0,1), …, `m[8]` = (2,2).
+    pub m: [&'a [T]; 9],
+}
+
+/// A batch of quaternions to write, as a structure of arrays: quaternion `i` goes to
+/// `[w[i], x[i], y[i], z[i]]` (scalar first). All four slices must have the input's length.
+#[derive(Debug)]
+pub struct QuatSoaMut<'a, T> {
+    /// The scalar parts.
+    pub w: &'a mut [T],
+    /// The `i` components.
+    pub x: &'a mut [T],
+    /// The `j` components.
+    pub y: &'a mut [T],
+    /// The `k` components.
+    pub z: &'a mut [T],
 }
 
 #[inline(always)]
@@ -271,6 +296,72 @@ pub fn rotation_homogeneous_soa<T: Real>(
     out: MatSoa<'_, T>,
 ) -> Result<(), LengthMismatch> {
     soa(q, out, kernels::rotation_homogeneous)
+}
+
+/// [`kernels::quaternion_from_rotation`] over a batch: `out[e]` is the unit quaternion
+/// `[w, x, y, z]` (scalar first) of the rotation matrix `m[e]` (rows), of the two ±q the one
+/// whose pivot (a component of largest magnitude, up to rounding) is positive. Like the kernel
+/// it stays accurate at 180° turns; a matrix that is not a rotation gives a meaningless
+/// quaternion, and a NaN entry a NaN component.
+///
+/// # Errors
+/// [`LengthMismatch`] if `m.len() != out.len()`; nothing is written then.
+///
+/// ```
+/// let m = [
+///     [[1.0f64, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],   // identity
+///     [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]],    // 180° about z
+/// ];
+/// let mut q = [[0.0f64; 4]; 2];
+/// versor::batch::quaternion_from_rotation_aos(&m, &mut q).unwrap();
+/// assert_eq!(q, [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]]);
+/// ```
+pub fn quaternion_from_rotation_aos<T: RealOrd>(
+    m: &[[[T; 3]; 3]],
+    out: &mut [[T; 4]],
+) -> Result<(), LengthMismatch> {
+    check(m.len(), out.len())?;
+    for (q, &mi) in out.iter_mut().zip(m) {
+        *q = kernels::quaternion_from_rotation(mi);
+    }
+    Ok(())
+}
+
+/// [`quaternion_from_rotation_aos`] over structures of arrays: quaternion `e` of `out` is that
+/// of the matrix whose entry `(i, j)` is `m.m[3 * i + j][e]`.
+///
+/// The kernel branches on its pivot, so this loop is not vectorised across elements the way
+/// the matrix-building SoA loops are, and it runs about as fast as the AoS loop (within 5% on
+/// 1,024 elements, `benches/from_matrix.rs`): use it for data that is already laid out so.
+///
+/// # Errors
+/// [`LengthMismatch`] unless all nine input and four output slices have the same length;
+/// nothing is written then.
+pub fn quaternion_from_rotation_soa<T: RealOrd>(
+    m: MatSoaRef<'_, T>,
+    out: QuatSoaMut<'_, T>,
+) -> Result<(), LengthMismatch> {
+    let n = m.m[0].len();
+    for s in &m.m[1..] {
+        check(n, s.len())?;
+    }
+    for s in [&out.w, &out.x, &out.y, &out.z] {
+        check(n, s.len())?;
+    }
+    let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = m.m.map(|s| &s[..n]);
+    let (w, x, y, z) = (&mut out.w[..n], &mut out.x[..n], &mut out.y[..n], &mut out.z[..n]);
+    for i in 0..n {
+        let [qw, qx, qy, qz] = kernels::quaternion_from_rotation([
+            [a0[i], a1[i], a2[i]],
+            [a3[i], a4[i], a5[i]],
+            [a6[i], a7[i], a8[i]],
+        ]);
+        w[i] = qw;
+        x[i] = qx;
+        y[i] = qy;
+        z[i] = qz;
+    }
+    Ok(())
 }
 
 /// Elements per block of the streaming loops: one 64-byte cache line of `f32`, two of `f64`.
@@ -613,6 +704,81 @@ mod tests {
     fn streaming_batches_equal_per_element_kernels_at_every_offset() {
         stream_equals_kernel_at_every_offset::<f64>(|v| v, f64::to_bits);
         stream_equals_kernel_at_every_offset::<f32>(|v| v as f32, |v| u64::from(v.to_bits()));
+    }
+
+    /// Rotation matrices of `N` unit quaternions, with the four pivots' cases among them: the
+    /// identity, and 180° turns about x, y and z.
+    fn rotations() -> [[[f64; 3]; 3]; N] {
+        let q = quats(12, true);
+        let turns = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+        core::array::from_fn(|e| kernels::rotation_unit(if e < 4 { turns[e] } else { q[e] }))
+    }
+
+    #[test]
+    fn matrix_to_quaternion_batches_equal_the_per_element_kernel() {
+        let m = rotations();
+        let want = m.map(kernels::quaternion_from_rotation);
+        // Every pivot is taken somewhere in the batch.
+        for k in 0..4 {
+            assert!(want.iter().any(|q| (0..4).all(|j| q[k].abs() >= q[j].abs())), "pivot {k}");
+        }
+        let mut aos = [[f64::NAN; 4]; N];
+        quaternion_from_rotation_aos(&m, &mut aos).unwrap();
+        let entries: [[f64; N]; 9] = core::array::from_fn(|k| m.map(|mi| mi[k / 3][k % 3]));
+        let mut out = [[f64::NAN; N]; 4];
+        let [w, x, y, z] = &mut out;
+        quaternion_from_rotation_soa(
+            MatSoaRef { m: entries.each_ref().map(|e| &e[..]) },
+            QuatSoaMut { w, x, y, z },
+        )
+        .unwrap();
+        for e in 0..N {
+            let soa = [out[0][e], out[1][e], out[2][e], out[3][e]];
+            assert_eq!(aos[e].map(f64::to_bits), want[e].map(f64::to_bits), "AoS element {e}");
+            assert_eq!(soa.map(f64::to_bits), want[e].map(f64::to_bits), "SoA element {e}");
+        }
+    }
+
+    #[test]
+    fn matrix_to_quaternion_length_mismatch_is_an_error_and_writes_nothing() {
+        let m = rotations();
+        for len in [0, N - 1, N + 1] {
+            let mut out = [[7.0f64; 4]; N + 1];
+            let r = quaternion_from_rotation_aos(&m, &mut out[..len]);
+            assert_eq!(r, Err(LengthMismatch { expected: N, found: len }));
+            assert!(out.iter().flatten().all(|&v| v == 7.0));
+        }
+        let entries: [[f64; N]; 9] = core::array::from_fn(|k| m.map(|mi| mi[k / 3][k % 3]));
+        // A short input entry, each one in turn (entry 0 sets the expected length).
+        for k in 0..9 {
+            let mut ins = entries.each_ref().map(|e| &e[..]);
+            ins[k] = &ins[k][..N - 2];
+            let mut out = [[7.0f64; N]; 4];
+            let [w, x, y, z] = &mut out;
+            let r = quaternion_from_rotation_soa(MatSoaRef { m: ins }, QuatSoaMut { w, x, y, z });
+            let expected = if k == 0 {
+                LengthMismatch { expected: N - 2, found: N }
+            } else {
+                LengthMismatch { expected: N, found: N - 2 }
+            };
+            assert_eq!(r, Err(expected), "entry {k}");
+            assert!(out.iter().flatten().all(|&v| v == 7.0));
+        }
+        // A short output component, each one in turn.
+        for c in 0..4 {
+            let mut out = [[7.0f64; N]; 4];
+            let [w, x, y, z] = &mut out;
+            let mut outs: [&mut [f64]; 4] = [w, x, y, z];
+            let short = core::mem::take(&mut outs[c]);
+            outs[c] = &mut short[..N - 1];
+            let [w, x, y, z] = outs;
+            let r = quaternion_from_rotation_soa(
+                MatSoaRef { m: entries.each_ref().map(|e| &e[..]) },
+                QuatSoaMut { w, x, y, z },
+            );
+            assert_eq!(r, Err(LengthMismatch { expected: N, found: N - 1 }), "component {c}");
+            assert!(out.iter().flatten().all(|&v| v == 7.0));
+        }
     }
 
     #[test]

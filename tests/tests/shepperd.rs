@@ -296,6 +296,22 @@ fn nan_and_infinity_propagate_without_panicking() {
         }
     }
     assert!(quaternion_from_rotation([[f64::NAN; 3]; 3]).iter().all(|x| x.is_nan()));
+    // Through the batch functions: only the element with the NaN is affected.
+    let mut ms = vec![base; 8];
+    ms[5][1][2] = f64::NAN;
+    let mut out = vec![[0.0; 4]; 8];
+    versor::batch::quaternion_from_rotation_aos(&ms, &mut out).unwrap();
+    let entries: [Vec<f64>; 9] = std::array::from_fn(|k| ms.iter().map(|m| m[k / 3][k % 3]).collect());
+    let mut soa: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; 8]);
+    let [w, x, y, z] = &mut soa;
+    let input = versor::batch::MatSoaRef { m: entries.each_ref().map(|e| &e[..]) };
+    versor::batch::quaternion_from_rotation_soa(input, versor::batch::QuatSoaMut { w, x, y, z }).unwrap();
+    for e in 0..8 {
+        let soa_e = [soa[0][e], soa[1][e], soa[2][e], soa[3][e]];
+        for q in [out[e], soa_e] {
+            assert_eq!(q.iter().any(|v| v.is_nan()), e == 5, "element {e}: {q:?}");
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
