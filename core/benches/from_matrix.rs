@@ -112,6 +112,13 @@ fn group<T: Scalar>(c: &mut Criterion, n: usize) {
             }
         })
     });
+    g.bench_function("versor_select_kernel_loop", |b| {
+        b.iter(|| {
+            for (q, m) in black_box(&mut out).iter_mut().zip(black_box(&rows)) {
+                *q = versor::kernels::quaternion_from_rotation_select(*m);
+            }
+        })
+    });
     g.bench_function("versor_batch_aos", |b| {
         b.iter(|| versor::batch::quaternion_from_rotation_aos(black_box(&rows), black_box(&mut out)).unwrap())
     });

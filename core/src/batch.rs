@@ -330,9 +330,10 @@ pub fn quaternion_from_rotation_aos<T: RealOrd>(
 /// [`quaternion_from_rotation_aos`] over structures of arrays: quaternion `e` of `out` is that
 /// of the matrix whose entry `(i, j)` is `m.m[3 * i + j][e]`.
 ///
-/// The kernel branches on its pivot, so this loop is not vectorised across elements the way
-/// the matrix-building SoA loops are, and it runs about as fast as the AoS loop (within 5% on
-/// 1,024 elements, `benches/from_matrix.rs`): use it for data that is already laid out so.
+/// In `f32` the loop runs the branch-free [`kernels::quaternion_from_rotation_select`], which
+/// LLVM vectorises across elements (about 15% faster than the AoS loop on 1,024 elements,
+/// `benches/from_matrix.rs`); in `f64`, with only two lanes per vector, the branching kernel is
+/// faster and is used. Both give the same bits.
 ///
 /// # Errors
 /// [`LengthMismatch`] unless all nine input and four output slices have the same length;
@@ -350,12 +351,17 @@ pub fn quaternion_from_rotation_soa<T: RealOrd>(
     }
     let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = m.m.map(|s| &s[..n]);
     let (w, x, y, z) = (&mut out.w[..n], &mut out.x[..n], &mut out.y[..n], &mut out.z[..n]);
+    // The branch-free kernel vectorises here; with four f32 lanes per SSE vector that beats the
+    // branching kernel, with two f64 lanes it does not (`benches/from_matrix.rs`). The test is
+    // on a constant and folds away.
+    let vectorise = core::mem::size_of::<T>() == 4;
     for i in 0..n {
-        let [qw, qx, qy, qz] = kernels::quaternion_from_rotation([
-            [a0[i], a1[i], a2[i]],
-            [a3[i], a4[i], a5[i]],
-            [a6[i], a7[i], a8[i]],
-        ]);
+        let mi = [[a0[i], a1[i], a2[i]], [a3[i], a4[i], a5[i]], [a6[i], a7[i], a8[i]]];
+        let [qw, qx, qy, qz] = if vectorise {
+            kernels::quaternion_from_rotation_select(mi)
+        } else {
+            kernels::quaternion_from_rotation(mi)
+        };
         w[i] = qw;
         x[i] = qx;
         y[i] = qy;

@@ -1,9 +1,10 @@
 //! The generated kernels: each is a signature under `#[kernel(…)]`, its body written by the macro
 //! from verified claims: the three matrix forms from (A.38) of the embedded Annex A, the
 //! matrix → quaternion conversion from the branch claims (S.20)–(S.23) of
-//! `engine/derivations/conventions/shepperd.versor`. `versor emit` prints these bodies.
+//! `engine/derivations/conventions/shepperd.versor`, with branches and without. `versor emit`
+//! prints these bodies.
 //!
-//! Convention of all four: Hamilton product, scalar-first quaternions `q = [q0, q1, q2, q3]`
+//! Convention of all five: Hamilton product, scalar-first quaternions `q = [q0, q1, q2, q3]`
 //! (`[w, x, y, z]`), active rotation `x = R x′`, matrices as rows (`m[i][j]` is entry
 //! (i+1, j+1)).
 
@@ -39,3 +40,15 @@ pub fn rotation_normalised<T: Real>(q: [T; 4]) -> [[T; 3]; 3];
     branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"]
 )]
 pub fn quaternion_from_rotation<T: RealOrd>(m: [[T; 3]; 3]) -> [T; 4];
+
+/// [`quaternion_from_rotation`] without branches: from the same verified claims it computes all
+/// four branches and picks each component with selects, by the same comparisons, so the result
+/// is the same bit for bit (NaN and ties included). It runs 33 operations on every input where
+/// the branching kernel runs at most 21, but a loop over it has no data-dependent branch and
+/// vectorises: the SoA batch [`crate::batch::quaternion_from_rotation_soa`] uses it for `f32`.
+#[crate::kernel(
+    derivation = "../engine/derivations/conventions/shepperd.versor",
+    branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"],
+    form = "select"
+)]
+pub fn quaternion_from_rotation_select<T: RealOrd>(m: [[T; 3]; 3]) -> [T; 4];

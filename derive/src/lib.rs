@@ -21,7 +21,9 @@ use proc_macro::TokenStream;
 /// A pivoting kernel (form `"pivot"`) takes `branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"]`
 /// instead of `claim`: one verified claim `4 qk q = …` per component of a quaternion, evaluated
 /// on the largest pivot; a generic `T` is then bound by `versor::RealOrd` (or
-/// `real_ord = path::Trait`), which adds comparisons and `sqrt`.
+/// `real_ord = path::Trait`), which adds comparisons and `sqrt`. With `form = "select"` the same
+/// kernel is emitted without branches: every branch is computed and the components are chosen by
+/// selects, with the same result bit for bit, for loops that should vectorise.
 ///
 /// ```text
 /// #[versor::kernel(derivation = "…/shepperd.versor", branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"])]

@@ -57,13 +57,13 @@ fn the_macro_expands_to_what_emit_shows() {
         assert_eq!(by_macro.to_string(), by_emit.to_string());
         n += 1;
     }
-    assert_eq!(n, 4, "core declares four kernels");
+    assert_eq!(n, 5, "core declares five kernels");
 }
 
 #[test]
 fn op_counts_meet_the_goals() {
     let kernels = versor_engine::kernel::kernels_in(KERNELS_RS, Some(&core_dir())).unwrap();
-    let mut pivots = 0;
+    let (mut pivots, mut selects) = (0, 0);
     for k in kernels.into_iter().map(|k| k.unwrap_or_else(|e| panic!("{}", e.error))) {
         let total = k.ops.total();
         match k.form {
@@ -81,9 +81,18 @@ fn op_counts_meet_the_goals() {
                 assert_eq!((o.sqrt, o.div, o.cmp, o.mul), (1, 1, 3, 4), "{o}");
                 assert!(o.add_sub + o.neg <= 12 && total <= 24, "{o}");
             }
+            // Without branches: the pivots, the six off-diagonal sums and differences the four
+            // branches share, one sqrt and div, the 12 scaled entries and the pivot entry.
+            versor_engine::kernel::Form::Select => {
+                selects += 1;
+                let o = k.ops;
+                assert_eq!((o.sqrt, o.div, o.cmp, o.mul), (1, 1, 3, 13), "{o}");
+                assert!(o.add_sub + o.neg <= 15, "{o}");
+            }
         }
     }
     assert_eq!(pivots, 1, "quaternion_from_rotation is the one pivoting kernel");
+    assert_eq!(selects, 1, "quaternion_from_rotation_select is the one branch-free one");
 }
 
 /// Per branch, the pivoting kernel computes only what that branch needs: the pivots before the

@@ -13,7 +13,7 @@
 //!   needs q, a wrong signature — each rejected with an error on the offending tokens.
 
 use nalgebra::{Matrix3, Quaternion, Rotation3, Unit, UnitQuaternion, Vector3};
-use versor::kernels::{quaternion_from_rotation, rotation_unit};
+use versor::kernels::{quaternion_from_rotation, quaternion_from_rotation_select, rotation_unit};
 use versor_tests::{Float, Rng};
 
 /// Random unit quaternions per precision.
@@ -315,6 +315,68 @@ fn nan_and_infinity_propagate_without_panicking() {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The branch-free form
+
+/// The bits of a quaternion, so that NaN equals NaN and −0 differs from +0.
+fn bits<T: Float>(q: [T; 4]) -> [u64; 4] {
+    q.map(|x| Into::<f64>::into(x).to_bits())
+}
+
+/// `quaternion_from_rotation_select` (form "select") gives the branching kernel's bits on random
+/// rotations, random matrices that are no rotation at all, every diagonal matrix of ±1 and 0,
+/// ties between pivots, and a NaN or infinity in every entry; and the SoA batch, which runs it in
+/// f32, gives the same bits as the per-element branching kernel.
+fn select_equals_branching<T: Float>() {
+    let mut rng = Rng::new(0x5E1E + T::EPS.to_bits());
+    let mut cases: Vec<[[T; 3]; 3]> = Vec::new();
+    for _ in 0..N_RANDOM / 10 {
+        cases.push(rows_of(rng.unit_quat()).map(|r| r.map(T::of)));
+        cases.push(std::array::from_fn(|_| std::array::from_fn(|_| T::of(rng.range(-2.0, 2.0)))));
+    }
+    for d in (0..27).map(|i| [i % 3, i / 3 % 3, i / 9].map(|v| v as f64 - 1.0)) {
+        cases.push(diagonal(d).map(|r| r.map(T::of)));
+    }
+    let base = rows_of([0.5, 0.5, 0.5, 0.5]);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for k in 0..9 {
+            let mut m = base;
+            m[k / 3][k % 3] = bad;
+            cases.push(m.map(|r| r.map(T::of)));
+        }
+    }
+    let mut pivots_seen = [false; 4];
+    for m in &cases {
+        let (branching, select) = (quaternion_from_rotation(*m), quaternion_from_rotation_select(*m));
+        assert_eq!(bits(select), bits(branching), "{} {m:?}", T::NAME);
+        let q = widen(branching);
+        if let Some(k) = (0..4).find(|&k| (0..4).all(|j| q[k].abs() >= q[j].abs())) {
+            pivots_seen[k] = true;
+        }
+    }
+    assert_eq!(pivots_seen, [true; 4], "{}: every branch is taken", T::NAME);
+
+    let entries: [Vec<T>; 9] = std::array::from_fn(|k| cases.iter().map(|m| m[k / 3][k % 3]).collect());
+    let mut out: [Vec<T>; 4] = std::array::from_fn(|_| vec![T::of(0.0); cases.len()]);
+    let [w, x, y, z] = &mut out;
+    let input = versor::batch::MatSoaRef { m: entries.each_ref().map(|e| &e[..]) };
+    versor::batch::quaternion_from_rotation_soa(input, versor::batch::QuatSoaMut { w, x, y, z }).unwrap();
+    for (e, m) in cases.iter().enumerate() {
+        let got = [out[0][e], out[1][e], out[2][e], out[3][e]];
+        assert_eq!(bits(got), bits(quaternion_from_rotation(*m)), "{} SoA element {e}", T::NAME);
+    }
+}
+
+#[test]
+fn the_branch_free_form_gives_the_same_bits_f32() {
+    select_equals_branching::<f32>();
+}
+
+#[test]
+fn the_branch_free_form_gives_the_same_bits_f64() {
+    select_equals_branching::<f64>();
+}
+
+// ---------------------------------------------------------------------------------------------
 // The generator's checks
 
 const SHEPPERD: &str = include_str!("../../engine/derivations/conventions/shepperd.versor");
@@ -358,6 +420,33 @@ fn the_real_branches_generate() {
     // f32 and f64 kernels take the trait for √ by path too.
     let code = generate(SHEPPERD, BRANCHES, "fn g(m: [[f32; 3]; 3]) -> [f32; 4];").unwrap();
     assert!(code.contains("<f32 as ::versor::RealOrd>::sqrt("), "{code}");
+}
+
+#[test]
+fn the_select_form_generates_without_branches_and_needs_branch_claims() {
+    let code = generate(SHEPPERD, &format!(r#"{BRANCHES}, form = "select""#), SIG).expect("select form");
+    assert!(!code.contains("match ") && code.contains("let c = max23 > max01;"), "{code}");
+    rejected(
+        SHEPPERD,
+        &format!(r#"{BRANCHES}, form = "unit""#),
+        SIG,
+        &["\"pivot\" or \"select\"", "not \"unit\""],
+    );
+    rejected(
+        SHEPPERD,
+        r#"claim = "(S.20)", form = "select""#,
+        SIG,
+        &["form \"select\" chooses between branch claims"],
+    );
+    rejected(
+        SHEPPERD,
+        r#"claim = "(S.20)", form = "pivot""#,
+        SIG,
+        &["form \"pivot\" chooses between branch claims"],
+    );
+    // The branch checks are the same as for the branching form.
+    let wrong = SHEPPERD.replace("(S.21) 4 q1 q = (r32 − r23,", "(S.21) 4 q1 q = (r23 − r32,");
+    rejected(&wrong, &format!(r#"{BRANCHES}, form = "select""#), SIG, &["(S.21) does not hold"]);
 }
 
 #[test]

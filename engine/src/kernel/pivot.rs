@@ -41,6 +41,8 @@ pub(super) struct Context<'a> {
     /// The derivation's name, as the docs cite it.
     pub name: &'a str,
     pub errs: &'a Errs,
+    /// Form "select": compute every branch and choose with selects instead of a `match`.
+    pub select: bool,
 }
 
 /// One checked branch: the claim, its pivot component k, and its right side over the inputs.
@@ -218,7 +220,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
 
     // Tokens: the pivots first, then one arm per branch with only what that branch needs.
     let (locals, bind) = bindings(&inputs, &named);
-    let reserved = ["pick01", "pick23", "max01", "max23", "root", "scale"];
+    let reserved = ["pick01", "pick23", "max01", "max23", "root", "scale", "c01", "c23", "c", "max", "pivot"];
     if let Some(clash) = locals.iter().find(|l| reserved.contains(&l.to_string().as_str())) {
         return Err(errs.at(
             sig.ident.span(),
@@ -261,7 +263,46 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         arms.push(quote!(#pat => { #body }));
         costs.push(slp.op_count_of(&mine).plus(&OpCount { mul: 4, div: 1, sqrt: 1, ..OpCount::default() }));
     }
-    let ops = costs.iter().map(|c| c.plus(&common_ops)).max_by_key(|c| c.total()).unwrap_or_default();
+    let mut ops = costs.iter().map(|c| c.plus(&common_ops)).max_by_key(|c| c.total()).unwrap_or_default();
+    // Form "select": every branch's entries, one square root and division, 13 products (12
+    // entries times the scale, the pivot entry once), then selects by the same comparisons as
+    // the `match`, so each lane gets exactly the operations the branching form would run.
+    let select_body = ctx.select.then(|| {
+        let all = slp.live_from(&slp.outputs);
+        let all_stmts = emit::statements(&slp, &locals, &scalar, &all);
+        ops = slp.op_count_of(&all).plus(&OpCount { mul: 13, div: 1, sqrt: 1, cmp: 3, ..OpCount::default() });
+        let root = sqrt(&quote!(max));
+        let comps = (0..4).map(|j| {
+            let v: Vec<TokenStream> = (0..4)
+                .map(|k| {
+                    if j == k {
+                        quote!(pivot)
+                    } else {
+                        let a = emit::operand(&slp, slp.outputs[4 * k + j], &locals, &scalar);
+                        quote!(#a * scale)
+                    }
+                })
+                .collect();
+            let (v0, v1, v2, v3) = (&v[0], &v[1], &v[2], &v[3]);
+            quote!(if c { if c23 { #v3 } else { #v2 } } else if c01 { #v1 } else { #v0 })
+        });
+        quote! {
+            #(#bind)*
+            #(#all_stmts)*
+            // The comparisons of the branching form (ties to the lower k; a NaN compares false),
+            // as selects: no branch, so loops over this kernel vectorise.
+            let c01 = #t1 > #t0;
+            let c23 = #t3 > #t2;
+            let max01 = if c01 { #t1 } else { #t0 };
+            let max23 = if c23 { #t3 } else { #t2 };
+            let c = max23 > max01;
+            let max = if c { max23 } else { max01 };
+            let root = #root;
+            let scale = #half / root;
+            let pivot = root * #half;
+            [#(#comps),*]
+        }
+    });
 
     // Hypotheses the branches hold under, in file order.
     let mut hypotheses: Vec<String> = Vec::new();
@@ -283,6 +324,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         input_vars.iter().all(|v| used.contains(v))
     });
     let docs = doc_lines(&Docs {
+        select: ctx.select,
         nan_reaches,
         derivation: ctx.name,
         branches: &branches,
@@ -296,23 +338,25 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         costs: &costs,
         worst: ops,
     });
-    let body = quote! {
-        #(#bind)*
-        #(#common_stmts)*
-        // The largest pivot, ties to the lower k; a NaN compares false and picks some branch.
-        let (pick01, max01) = if #t1 > #t0 { (1usize, #t1) } else { (0usize, #t0) };
-        let (pick23, max23) = if #t3 > #t2 { (3usize, #t3) } else { (2usize, #t2) };
-        match if max23 > max01 { pick23 } else { pick01 } {
-            #(#arms)*
+    let body = select_body.unwrap_or_else(|| {
+        quote! {
+            #(#bind)*
+            #(#common_stmts)*
+            // The largest pivot, ties to the lower k; a NaN compares false and picks some branch.
+            let (pick01, max01) = if #t1 > #t0 { (1usize, #t1) } else { (0usize, #t0) };
+            let (pick23, max23) = if #t3 > #t2 { (3usize, #t3) } else { (2usize, #t2) };
+            match if max23 > max01 { pick23 } else { pick01 } {
+                #(#arms)*
+            }
         }
-    };
+    });
     let item = function_item(func, &docs, errs.track.clone(), body);
     let labels: Vec<String> = branches.iter().map(|b| b.claim.label.clone()).collect();
     Ok(Kernel {
         name: sig.ident.to_string(),
         item,
         ops,
-        form: super::Form::Pivot,
+        form: if ctx.select { super::Form::Select } else { super::Form::Pivot },
         claim: labels.join(", "),
         derivation: ctx.name.to_string(),
         hypotheses,
@@ -320,6 +364,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
 }
 
 struct Docs<'a> {
+    select: bool,
     nan_reaches: bool,
     derivation: &'a str,
     branches: &'a [Branch],
@@ -392,6 +437,13 @@ fn doc_lines(f: &Docs) -> Vec<String> {
         d.push(input_doc(inp, r));
     }
     d.push(format!(" Output: [{}] (quaternion, in the order of {q}'s entries).", comps.join(", ")));
+    if f.select {
+        d.push(format!(
+            " Cost: every branch, the pivots and the choice, {} (and selects), on every input. Branch-free, and bit for bit the branching form's result: each entry is chosen from the four branches' by the same comparisons.",
+            f.worst
+        ));
+        return d;
+    }
     d.push(format!(" Cost: the pivots and the choice, {}; then per branch:", f.common));
     for (b, c) in f.branches.iter().zip(f.costs) {
         d.push(format!(" - ({}), pivot {}: {c};", b.claim.label, r.var_name(f.q_vars[b.k])));
