@@ -444,6 +444,11 @@ fn the_select_form_generates_without_branches_and_needs_branch_claims() {
         SIG,
         &["form \"pivot\" chooses between branch claims"],
     );
+    // A symbol named like a local of the select form is refused there, and only there.
+    let renamed = SHEPPERD.replace("r11", "pivot");
+    assert_ne!(renamed, SHEPPERD);
+    rejected(&renamed, &format!(r#"{BRANCHES}, form = "select""#), SIG, &["`pivot` clashes with a local"]);
+    assert!(generate(&renamed, BRANCHES, SIG).is_ok());
     // The branch checks are the same as for the branching form.
     let wrong = SHEPPERD.replace("(S.21) 4 q1 q = (r32 − r23,", "(S.21) 4 q1 q = (r23 − r32,");
     rejected(&wrong, &format!(r#"{BRANCHES}, form = "select""#), SIG, &["(S.21) does not hold"]);

@@ -220,7 +220,10 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
 
     // Tokens: the pivots first, then one arm per branch with only what that branch needs.
     let (locals, bind) = bindings(&inputs, &named);
-    let reserved = ["pick01", "pick23", "max01", "max23", "root", "scale", "c01", "c23", "c", "max", "pivot"];
+    let mut reserved = vec!["pick01", "pick23", "max01", "max23", "root", "scale"];
+    if ctx.select {
+        reserved.extend(["c01", "c23", "c", "max", "pivot"]);
+    }
     if let Some(clash) = locals.iter().find(|l| reserved.contains(&l.to_string().as_str())) {
         return Err(errs.at(
             sig.ident.span(),
