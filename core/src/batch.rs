@@ -13,8 +13,9 @@
 //!   [`rotation_unit_soa_stream`], [`rotation_normalised_soa_stream`],
 //!   [`rotation_homogeneous_soa_stream`], for batches far larger than the last-level cache;
 //! - the other direction, rotation matrices to unit quaternions with the pivoting
-//!   [`kernels::quaternion_from_rotation`]: [`quaternion_from_rotation_aos`] and, over
-//!   [`MatSoaRef`] into [`QuatSoaMut`], [`quaternion_from_rotation_soa`];
+//!   [`kernels::quaternion_from_rotation`] (in the f32 SoA loop its branch-free twin
+//!   [`kernels::quaternion_from_rotation_select`], same bits): [`quaternion_from_rotation_aos`]
+//!   and, over [`MatSoaRef`] into [`QuatSoaMut`], [`quaternion_from_rotation_soa`];
 //! - [`LengthMismatch`], the only error: every function checks all lengths first and returns it
 //!   without writing anything; none of them panics.
 //!
