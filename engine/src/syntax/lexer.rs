@@ -183,7 +183,15 @@ pub(crate) const KEYWORD_NOTE: &str = "the keywords are symbols, symbol, let, su
 
 pub(crate) fn is_letter(c: char) -> bool {
     // `ᵀ` is a modifier letter (so `is_alphabetic`), but here it is the transpose postfix.
-    c.is_alphabetic() && c != 'ᵀ'
+    // Bold Latin letters and the operator blocks the language uses are answered before the Unicode
+    // table, which the lexer would otherwise search for every `−`, `×`, `∘`, `•` and `⟨`
+    // (`is_letter_agrees_with_unicode` checks every char).
+    match c as u32 {
+        0..=0x7F => c.is_ascii_alphabetic(),
+        0x1D400..=0x1D433 => true, // bold Latin letters (bold Greek has ∇ and ∂ among them)
+        0xB2 | 0xB3 | 0xB7 | 0xD7 | 0x2010..=0x2027 | 0x2200..=0x22FF | 0x27E8..=0x27E9 => false,
+        _ => c.is_alphabetic() && c != 'ᵀ',
+    }
 }
 
 /// Mathematical Bold letters (Latin and Greek), which name vectors.
@@ -276,7 +284,12 @@ impl<'a> Lexer<'a> {
     }
 
     fn peek(&self) -> Option<char> {
-        self.rest().chars().next()
+        // Most of a derivation is ASCII: read it as a byte, without slicing and decoding.
+        match self.src.as_bytes().get(self.pos) {
+            _ if self.pos >= self.end => None,
+            Some(&b) if b.is_ascii() => Some(char::from(b)),
+            _ => self.rest().chars().next(),
+        }
     }
 
     fn peek_at(&self, pos: usize) -> Option<char> {
@@ -685,6 +698,24 @@ mod tests {
 
     fn name(s: &str) -> Tok {
         Tok::Name(s.to_string())
+    }
+
+    #[test]
+    fn is_letter_agrees_with_unicode() {
+        for c in (0..=0x10FFFF).filter_map(char::from_u32) {
+            assert_eq!(is_letter(c), c.is_alphabetic() && c != 'ᵀ', "{c:?} (U+{:04X})", c as u32);
+        }
+    }
+
+    #[test]
+    fn peek_stops_at_the_end_of_the_range() {
+        // A range that ends before the text does: the lexer must not read past it, ASCII or not.
+        for src in ["a b", "𝐪 𝐱"] {
+            let end = src.find(' ').unwrap();
+            let toks = lex(src, 0..end, &Limits::default(), true);
+            assert_eq!(toks.len(), 1, "{src}");
+            assert_eq!(toks[0].span.end as usize, end);
+        }
     }
 
     #[test]
