@@ -618,13 +618,13 @@ struct Claim {
     rhs: Rc<Value>,
 }
 
-/// Finds the claim a literal such as `"(A.38)"` names, and checks that every link of it holds;
-/// otherwise an error on the literal that names the verdict and the failing entry.
 /// The label a claim literal names: `"(A.38)"` → `A.38`.
 fn label_of(lit: &syn::LitStr) -> String {
     lit.value().trim().trim_start_matches('(').trim_end_matches(')').to_string()
 }
 
+/// Finds the claim a literal such as `"(A.38)"` names, and checks that every link of it holds;
+/// otherwise an error on the literal that names the verdict and the failing entry.
 fn find_claim(r: &Replay, lit: &syn::LitStr, name: &str, errs: &Errs) -> Result<Claim, KernelError> {
     let label = label_of(lit);
     let Some(item_ix) = r.items.iter().position(|i| i.label.as_deref() == Some(label.as_str())) else {

@@ -958,7 +958,7 @@ impl<'s> Replayer<'s> {
                 first_nodes = Some((l_id, r_id));
             }
         }
-        let chains = self.chain_reports(lhs, rhs);
+        let chains = self.chain_reports(&[lhs, rhs]);
         let verdict =
             readings.iter().map(|(_, v)| v).max_by_key(|v| v.severity()).cloned().unwrap_or(Verdict::Holds);
         let all_same = readings.windows(2).all(|w| w[0].1 == w[1].1);
@@ -1000,10 +1000,11 @@ impl<'s> Replayer<'s> {
         })
     }
 
-    /// Every unbracketed chain in a link, with whether its groupings give the same value.
-    fn chain_reports(&mut self, lhs: &ast::Expr, rhs: &ast::Expr) -> Vec<ChainReport> {
+    /// Every unbracketed chain in `exprs` (the two sides of a link, or all the expressions of a
+    /// statement), with whether its groupings give the same value.
+    fn chain_reports(&mut self, exprs: &[&ast::Expr]) -> Vec<ChainReport> {
         let mut found: Vec<&ast::Expr> = Vec::new();
-        for side in [lhs, rhs] {
+        for &side in exprs {
             collect_chains(side, &mut found);
         }
         let mut out = Vec::new();
@@ -1059,9 +1060,8 @@ impl<'s> Replayer<'s> {
             // The printed form parsed only after the repairs its diagnostics describe, so its
             // verdict says nothing about what was printed. Its unbracketed × chains are still
             // printed text, and each is evidence of its own.
-            for pair in chain.windows(2) {
-                evidence.extend(self.chain_reports(&pair[0], &pair[1]).into_iter().map(Evidence::Ambiguous));
-            }
+            let exprs: Vec<&ast::Expr> = chain.iter().collect();
+            evidence.extend(self.chain_reports(&exprs).into_iter().map(Evidence::Ambiguous));
         } else {
             let before = self.diags.len();
             let mut sink = Vec::new();
@@ -1083,7 +1083,7 @@ impl<'s> Replayer<'s> {
                 }
             }
         }
-        // A chain in an expression shared by two links is one piece of evidence.
+        // A chain in an expression shared by two links is reported by both: one piece of evidence.
         let mut chain_spans = Vec::new();
         evidence.retain(|ev| match ev {
             Evidence::Ambiguous(c) if chain_spans.contains(&c.span) => false,

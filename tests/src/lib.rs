@@ -50,10 +50,6 @@ impl Rng {
     pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.unit()
     }
-    /// Uniform in [−1, 1).
-    pub fn signed(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
     /// A unit quaternion `[w, x, y, z]`, uniform on the sphere: a random 4-vector with squared
     /// norm in [0.01, 1] (rejection keeps the direction uniform), divided by its norm.
     pub fn unit_quat(&mut self) -> [f64; 4] {

@@ -131,6 +131,29 @@ fn an_erratum_whose_printed_form_holds_is_not_confirmed() {
     assert!(r.diagnostics.iter().any(|d| d.code == "erratum"), "{:?}", r.diagnostics);
 }
 
+#[test]
+fn a_chain_in_the_middle_of_a_printed_chain_is_one_piece_of_evidence() {
+    // The middle expression belongs to both links. Printed as is, and printed with a stray `)`
+    // (read past the error for its chains only).
+    for printed in ["𝐚 × 𝐛 = 𝐚 × 𝐛 × 𝐜 = 𝐜", "𝐚 × 𝐛 = 𝐚 × 𝐛 × 𝐜) = 𝐜"]
+    {
+        let source = format!(
+            "symbols a1 a2 a3 b1 b2 b3 c1 c2 c3
+let 𝐚 = ⟨a1 a2 a3⟩
+let 𝐛 = ⟨b1 b2 b3⟩
+let 𝐜 = ⟨c1 c2 c3⟩
+             (T.1) printed {printed}
+      reading 𝐚 × 𝐛 = 𝐚 × 𝐛
+      erratum \"a chain\"
+"
+        );
+        let r = replay("t.versor", &source, &Limits::default());
+        let e = r.item("T.1").unwrap().erratum.as_ref().unwrap();
+        let chains = e.evidence.iter().filter(|ev| matches!(ev, Evidence::Ambiguous(_))).count();
+        assert_eq!(chains, 1, "{printed}: {:?}", e.evidence);
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Mutations of (A.38).
 

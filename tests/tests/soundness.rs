@@ -114,16 +114,13 @@ fn numerically_equal(r: &Replay, label: &str) -> bool {
     })
 }
 
-fn run(name: &str, source: &str, per_claim: usize) -> Tally {
+fn run(name: &str, source: &str) -> Tally {
     let limits = Limits::default();
     let original = replay(name, source, &limits);
     assert!(original.verified(), "{name} must verify before it is mutated");
     let mut t = Tally::default();
     for (label, span) in claim_statements(&original) {
-        let all = mutants(&source[span.clone()]);
-        // A deterministic spread over the statement rather than its first tokens.
-        let step = (all.len() / per_claim.max(1)).max(1);
-        for (desc, text) in all.iter().step_by(step).take(per_claim) {
+        for (desc, text) in mutants(&source[span.clone()]) {
             let mutated = format!("{}{}{}", &source[..span.start], text, &source[span.end..]);
             let r = replay(name, &mutated, &limits);
             t.total += 1;
@@ -160,16 +157,20 @@ fn run(name: &str, source: &str, per_claim: usize) -> Tally {
 }
 
 impl Tally {
-    /// Prints the counts and lists the equivalent and refuted mutants (`-- --nocapture`).
-    fn print(&self, name: &str) {
-        eprintln!(
-            "{name} mutants: {} generated, {} caught, {} refuted without a rational point, {} equivalent, {} unviable",
+    fn counts(&self) -> String {
+        format!(
+            "{} generated, {} caught, {} refuted without a rational point, {} equivalent, {} unviable",
             self.total,
             self.caught,
             self.refuted.len(),
             self.equivalent.len(),
             self.unviable
-        );
+        )
+    }
+
+    /// Prints the counts and lists the equivalent and refuted mutants (`-- --nocapture`).
+    fn print(&self, name: &str) {
+        eprintln!("{name} mutants: {}", self.counts());
         for e in &self.equivalent {
             eprintln!("  equivalent: {name} {e}");
         }
@@ -181,7 +182,7 @@ impl Tally {
 
 #[test]
 fn every_claim_of_the_annex_rejects_its_mutants() {
-    let t = run("annex-a.versor", ANNEX_A, usize::MAX);
+    let t = run("annex-a.versor", ANNEX_A);
     t.print("annex-a.versor");
     assert!(t.refuted.is_empty(), "every annex hypothesis has rational points: {t:?}");
     assert_eq!(t.caught + t.equivalent.len() + t.unviable, t.total);
@@ -198,7 +199,7 @@ fn every_claim_of_the_convention_files_rejects_its_mutants() {
     for path in files {
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let source = std::fs::read_to_string(&path).unwrap();
-        let t = run(&name, &source, usize::MAX);
+        let t = run(&name, &source);
         t.print(&name);
         assert_eq!(t.caught + t.refuted.len() + t.equivalent.len() + t.unviable, t.total);
         assert!(t.total > 0 && t.caught * 2 > t.total, "{name}: most mutants must be caught: {t:?}");
@@ -208,14 +209,7 @@ fn every_claim_of_the_convention_files_rejects_its_mutants() {
         sum.equivalent.extend(t.equivalent);
         sum.refuted.extend(t.refuted);
     }
-    eprintln!(
-        "all convention files: {} generated, {} caught, {} refuted without a rational point, {} equivalent, {} unviable",
-        sum.total,
-        sum.caught,
-        sum.refuted.len(),
-        sum.equivalent.len(),
-        sum.unviable
-    );
+    eprintln!("all convention files: {}", sum.counts());
 }
 
 #[test]

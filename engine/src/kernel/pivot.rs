@@ -266,46 +266,14 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         arms.push(quote!(#pat => { #body }));
         costs.push(slp.op_count_of(&mine).plus(&OpCount { mul: 4, div: 1, sqrt: 1, ..OpCount::default() }));
     }
-    let mut ops = costs.iter().map(|c| c.plus(&common_ops)).max_by_key(|c| c.total()).unwrap_or_default();
-    // Form "select": every branch's entries, one square root and division, 13 products (12
-    // entries times the scale, the pivot entry once), then selects by the same comparisons as
-    // the `match`, so each lane gets exactly the operations the branching form would run.
-    let select_body = ctx.select.then(|| {
-        let all = slp.live_from(&slp.outputs);
-        let all_stmts = emit::statements(&slp, &locals, &scalar, &all);
-        ops = slp.op_count_of(&all).plus(&OpCount { mul: 13, div: 1, sqrt: 1, cmp: 3, ..OpCount::default() });
-        let root = sqrt(&quote!(max));
-        let comps = (0..4).map(|j| {
-            let v: Vec<TokenStream> = (0..4)
-                .map(|k| {
-                    if j == k {
-                        quote!(pivot)
-                    } else {
-                        let a = emit::operand(&slp, slp.outputs[4 * k + j], &locals, &scalar);
-                        quote!(#a * scale)
-                    }
-                })
-                .collect();
-            let (v0, v1, v2, v3) = (&v[0], &v[1], &v[2], &v[3]);
-            quote!(if c { if c23 { #v3 } else { #v2 } } else if c01 { #v1 } else { #v0 })
-        });
-        quote! {
-            #(#bind)*
-            #(#all_stmts)*
-            // The comparisons of the branching form (ties to the lower k; a NaN compares false),
-            // as selects: no branch, so loops over this kernel vectorise.
-            let c01 = #t1 > #t0;
-            let c23 = #t3 > #t2;
-            let max01 = if c01 { #t1 } else { #t0 };
-            let max23 = if c23 { #t3 } else { #t2 };
-            let c = max23 > max01;
-            let max = if c { max23 } else { max01 };
-            let root = #root;
-            let scale = #half / root;
-            let pivot = root * #half;
-            [#(#comps),*]
-        }
-    });
+    // Form "select" runs every branch's entries on every input, then one square root and
+    // division and 13 products (12 entries times the scale, the pivot entry once).
+    let all = slp.live_from(&slp.outputs);
+    let ops = if ctx.select {
+        slp.op_count_of(&all).plus(&OpCount { mul: 13, div: 1, sqrt: 1, cmp: 3, ..OpCount::default() })
+    } else {
+        costs.iter().map(|c| c.plus(&common_ops)).max_by_key(|c| c.total()).unwrap_or_default()
+    };
 
     // Hypotheses the branches hold under, in file order.
     let mut hypotheses: Vec<String> = Vec::new();
@@ -341,7 +309,42 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         costs: &costs,
         worst: ops,
     });
-    let body = select_body.unwrap_or_else(|| {
+    let body = if ctx.select {
+        // Selects by the same comparisons as the `match`, so each lane gets exactly the
+        // operations the branching form would run for it.
+        let all_stmts = emit::statements(&slp, &locals, &scalar, &all);
+        let root = sqrt(&quote!(max));
+        let comps = (0..4).map(|j| {
+            let v: Vec<TokenStream> = (0..4)
+                .map(|k| {
+                    if j == k {
+                        quote!(pivot)
+                    } else {
+                        let a = emit::operand(&slp, slp.outputs[4 * k + j], &locals, &scalar);
+                        quote!(#a * scale)
+                    }
+                })
+                .collect();
+            let (v0, v1, v2, v3) = (&v[0], &v[1], &v[2], &v[3]);
+            quote!(if c { if c23 { #v3 } else { #v2 } } else if c01 { #v1 } else { #v0 })
+        });
+        quote! {
+            #(#bind)*
+            #(#all_stmts)*
+            // The comparisons of the branching form (ties to the lower k; a NaN compares false),
+            // as selects: no branch, so loops over this kernel vectorise.
+            let c01 = #t1 > #t0;
+            let c23 = #t3 > #t2;
+            let max01 = if c01 { #t1 } else { #t0 };
+            let max23 = if c23 { #t3 } else { #t2 };
+            let c = max23 > max01;
+            let max = if c { max23 } else { max01 };
+            let root = #root;
+            let scale = #half / root;
+            let pivot = root * #half;
+            [#(#comps),*]
+        }
+    } else {
         quote! {
             #(#bind)*
             #(#common_stmts)*
@@ -352,7 +355,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
                 #(#arms)*
             }
         }
-    });
+    };
     let item = function_item(func, &docs, errs.track.clone(), body);
     let labels: Vec<String> = branches.iter().map(|b| b.claim.label.clone()).collect();
     Ok(Kernel {

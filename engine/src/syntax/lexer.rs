@@ -186,8 +186,8 @@ pub(crate) fn is_letter(c: char) -> bool {
     // Bold Latin letters and the operator blocks the language uses are answered before the Unicode
     // table, which the lexer would otherwise search for every `−`, `×`, `∘`, `•` and `⟨`
     // (`is_letter_agrees_with_unicode` checks every char).
+    // (`char::is_alphabetic` answers ASCII itself without the table.)
     match c as u32 {
-        0..=0x7F => c.is_ascii_alphabetic(),
         0x1D400..=0x1D433 => true, // bold Latin letters (bold Greek has ∇ and ∂ among them)
         0xB2 | 0xB3 | 0xB7 | 0xD7 | 0x2010..=0x2027 | 0x2200..=0x22FF | 0x27E8..=0x27E9 => false,
         _ => c.is_alphabetic() && c != 'ᵀ',
