@@ -3,10 +3,12 @@
 //! Everything here is exact so that a verdict is a proof, not a floating-point guess; the
 //! canonical forms make "equal" a structural comparison.
 
+pub mod cofactor;
 pub mod groebner;
 pub mod monomial;
 pub mod poly;
 pub mod rational;
+pub mod sos;
 
 pub use groebner::{Budget, BudgetExceeded, GroebnerBasis};
 pub use monomial::{Monomial, Var};

@@ -668,6 +668,15 @@ impl Poly {
         Poly::from_canonical(self.terms.iter().map(|(tm, tc)| (tm.mul(m), tc * c)).collect())
     }
 
+    /// c·m·self, or `None` if an exponent would exceed 255.
+    pub fn checked_mul_monomial(&self, m: &Monomial, c: &Rational) -> Option<Poly> {
+        if c.is_zero() {
+            return Some(Poly::zero());
+        }
+        let terms = self.terms.iter().map(|(tm, tc)| Some((tm.checked_mul(m)?, tc * c))).collect::<Option<_>>()?;
+        Some(Poly::from_canonical(terms))
+    }
+
     /// self · other.
     ///
     /// # Panics
