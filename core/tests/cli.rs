@@ -34,6 +34,22 @@ fn exit_status_says_whether_the_file_verifies() {
 }
 
 #[test]
+fn a_closed_pipe_keeps_the_verdicts_exit_status() {
+    // The reader is gone before versor writes a byte, so every write fails with a broken pipe.
+    for (file, code) in [("docs/examples/flipped.versor", 1), ("docs/examples/hypotheses.versor", 0)] {
+        let (reader, writer) = std::io::pipe().expect("a pipe");
+        drop(reader);
+        let status = Command::new(env!("CARGO_BIN_EXE_versor"))
+            .args(["verify", file])
+            .current_dir(root())
+            .stdout(writer)
+            .status()
+            .expect("runs");
+        assert_eq!(status.code(), Some(code), "versor verify {file} | (closed)");
+    }
+}
+
+#[test]
 fn the_main_job_shows_verdicts_errata_and_the_kernel() {
     let out = stdout(&versor(&[]));
     for needle in ["(A.38)", "Errata (12)", "— verified", "pub fn rotation_unit", "23 operations"] {

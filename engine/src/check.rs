@@ -10,17 +10,32 @@
 use std::collections::HashMap;
 use std::rc::Rc;
 
-use crate::algebra::{Budget, BudgetExceeded, GroebnerBasis, Poly, PolyStyle, Rational, Var};
+use crate::algebra::{Budget, BudgetExceeded, GroebnerBasis, Poly, PolyStyle, Rational, Var, sos};
 use crate::diag::Span;
 use crate::sample;
 use crate::value::Value;
 
-/// A named hypothesis: the polynomials that vanish when it holds.
+/// A named hypothesis: the polynomials that vanish when it holds, and the divisors its two sides
+/// contain, which must not vanish.
 #[derive(Clone, Debug)]
 pub struct Hypothesis {
     pub label: String,
+    /// The numerators of `lhs − rhs`, entry by entry (zero ones left out).
     pub generators: Vec<Poly>,
+    /// The divisors of the hypothesis as written: it restricts to the points where none vanishes.
+    pub divisors: Vec<Poly>,
+    /// `t·d − 1` for each divisor `d`, with `t` a variable of its own (Rabinowitsch): the ideal of
+    /// the hypothesis is `generators` and these, so a point where a divisor vanishes is never on
+    /// it. Filled in by [`Checker::assume`].
+    pub saturating: Vec<Poly>,
     pub span: Span,
+}
+
+impl Hypothesis {
+    /// The hypothesis's ideal generators: `generators` and `saturating`.
+    pub fn ideal(&self) -> impl Iterator<Item = &Poly> {
+        self.generators.iter().chain(&self.saturating)
+    }
 }
 
 /// The verdict on one link `a = b` of a claim.
@@ -58,6 +73,21 @@ impl Verdict {
     }
 }
 
+/// A verdict and how it was reached.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Outcome {
+    pub verdict: Verdict,
+    /// *holds under* needed a real argument (a sum of squares that vanishes forces each square to
+    /// vanish), so it is true over ℝ, not necessarily over ℂ.
+    pub over_reals: bool,
+}
+
+impl From<Verdict> for Outcome {
+    fn from(verdict: Verdict) -> Outcome {
+        Outcome { verdict, over_reals: false }
+    }
+}
+
 /// Where and how a claim fails.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Failure {
@@ -68,7 +98,7 @@ pub struct Failure {
     pub residual: Poly,
     /// Labels of the hypotheses in force (the point satisfies all of them).
     pub hypotheses: Vec<String>,
-    /// A point, by variable, where the hypotheses hold and the entry differs.
+    /// A point, by variable, where the hypotheses hold, no divisor vanishes and the entry differs.
     pub point: Vec<(Var, Rational)>,
     pub lhs_value: Rational,
     pub rhs_value: Rational,
@@ -77,15 +107,55 @@ pub struct Failure {
 /// Names the test behind an undecided verdict's certificate (reports and tests look for it).
 pub const RADICAL_TEST: &str = "Rabinowitsch test";
 
+/// What the hypotheses in force allow.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Consistency {
+    /// No contradiction was found.
+    Consistent,
+    /// 1 is in their ideal: no point at all, real or complex.
+    Contradictory,
+    /// Their ideal contains this polynomial, a sum of squares plus a positive constant: no real
+    /// point.
+    NoRealPoint(Poly),
+    /// The check ran out of budget.
+    Unknown,
+}
+
+/// A Gröbner basis closed under the real argument of [`crate::algebra::sos`]: whenever a basis
+/// element is a sum of squares, each square is added and the basis recomputed.
+#[derive(Debug)]
+pub struct RealBasis {
+    pub basis: GroebnerBasis,
+    /// The squares added (empty when the plain basis is already closed).
+    pub derived: Vec<Poly>,
+    /// A polynomial of the ideal that is a sum of squares plus a positive constant.
+    pub no_real_point: Option<Poly>,
+}
+
+/// Which hypotheses a basis is of: a subset (bit i = hypothesis i), or the first n of them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Key {
+    Mask(u64),
+    Prefix(usize),
+}
+
+type Cached<T> = Result<Rc<T>, BudgetExceeded>;
+
 /// Checks claims against the hypotheses in force, caching Gröbner bases by subset.
 pub struct Checker {
     hypotheses: Vec<Hypothesis>,
-    bases: HashMap<u64, Result<Rc<GroebnerBasis>, BudgetExceeded>>,
+    bases: HashMap<Key, Cached<GroebnerBasis>>,
+    real: HashMap<Key, Cached<RealBasis>>,
     max_steps: u64,
     max_subset_search: usize,
     max_hypotheses: usize,
     nvars: usize,
+    /// The next variable free for a Rabinowitsch variable (after the symbols).
+    next_fresh: usize,
 }
+
+/// Rounds of the real closure: each adds the squares of a vanishing sum of squares.
+const REAL_ROUNDS: usize = 4;
 
 impl Checker {
     pub fn new(max_groebner_steps: u64, nvars: usize) -> Checker {
@@ -97,42 +167,111 @@ impl Checker {
         Checker {
             hypotheses: Vec::new(),
             bases: HashMap::new(),
+            real: HashMap::new(),
             max_steps: max_groebner_steps,
             max_subset_search: 10,
             max_hypotheses,
             nvars,
+            next_fresh: nvars,
         }
     }
 
     pub fn set_nvars(&mut self, nvars: usize) {
         self.nvars = nvars;
+        self.next_fresh = self.next_fresh.max(nvars);
     }
 
     pub fn hypotheses(&self) -> &[Hypothesis] {
         &self.hypotheses
     }
 
-    /// Adds a hypothesis; from now on it is in force.
-    pub fn assume(&mut self, h: Hypothesis) {
+    /// Adds a hypothesis; from now on it is in force. Each of its divisors gets a Rabinowitsch
+    /// variable of its own; `Err` when the variables run out (65,536 in all).
+    pub fn assume(&mut self, mut h: Hypothesis) -> Result<(), String> {
+        h.saturating.clear();
+        for d in &h.divisors {
+            let fresh = u16::try_from(self.next_fresh).map_err(|_| {
+                "the hypotheses have more divisors than there are variables left (65,536 in all)".to_string()
+            })?;
+            self.next_fresh += 1;
+            let t = Poly::var(Var(fresh));
+            h.saturating.push(t.mul(d).sub(&Poly::one()));
+        }
         self.hypotheses.push(h);
+        Ok(())
+    }
+
+    fn generators(&self, key: Key) -> Vec<Poly> {
+        let chosen = |i: usize| match key {
+            Key::Mask(m) => i < 64 && m >> i & 1 == 1,
+            Key::Prefix(n) => i < n,
+        };
+        self.hypotheses
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| chosen(*i))
+            .flat_map(|(_, h)| h.ideal().cloned())
+            .collect()
+    }
+
+    fn cached_basis(&mut self, key: Key) -> Cached<GroebnerBasis> {
+        if let Some(b) = self.bases.get(&key) {
+            return b.clone();
+        }
+        let gens = self.generators(key);
+        let mut budget = Budget { steps_left: self.max_steps };
+        let result = GroebnerBasis::new(&gens, &mut budget).map(Rc::new);
+        self.bases.insert(key, result.clone());
+        result
     }
 
     /// The reduced Gröbner basis of the hypotheses in `mask`.
     pub fn basis(&mut self, mask: u64) -> Result<Rc<GroebnerBasis>, BudgetExceeded> {
-        if let Some(b) = self.bases.get(&mask) {
+        self.cached_basis(Key::Mask(mask))
+    }
+
+    /// The basis of `key`'s hypotheses closed under the sum-of-squares argument.
+    fn real_basis(&mut self, key: Key) -> Cached<RealBasis> {
+        if let Some(b) = self.real.get(&key) {
             return b.clone();
         }
-        let gens: Vec<Poly> = self
-            .hypotheses
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| mask >> i & 1 == 1)
-            .flat_map(|(_, h)| h.generators.iter().cloned())
-            .collect();
-        let mut budget = Budget { steps_left: self.max_steps };
-        let result = GroebnerBasis::new(&gens, &mut budget).map(Rc::new);
-        self.bases.insert(mask, result.clone());
+        let result = self.compute_real_basis(key).map(Rc::new);
+        self.real.insert(key, result.clone());
         result
+    }
+
+    fn compute_real_basis(&mut self, key: Key) -> Result<RealBasis, BudgetExceeded> {
+        let mut basis = (*self.cached_basis(key)?).clone();
+        let mut gens = self.generators(key);
+        let mut derived = Vec::new();
+        let mut budget = Budget { steps_left: self.max_steps };
+        for _ in 0..REAL_ROUNDS {
+            if basis.is_trivial() {
+                break;
+            }
+            let mut new: Vec<Poly> = Vec::new();
+            for p in basis.polys() {
+                for cand in [p.clone(), p.neg()] {
+                    let Some(sq) = sos::decompose(&cand) else { continue };
+                    if sq.constant.is_positive() {
+                        return Ok(RealBasis { basis, derived, no_real_point: Some(cand) });
+                    }
+                    for s in sq.squares {
+                        if !basis.contains(&s) && !new.contains(&s) {
+                            new.push(s);
+                        }
+                    }
+                    break;
+                }
+            }
+            if new.is_empty() {
+                break;
+            }
+            gens.extend(new.iter().cloned());
+            derived.extend(new);
+            basis = GroebnerBasis::new(&gens, &mut budget)?;
+        }
+        Ok(RealBasis { basis, derived, no_real_point: None })
     }
 
     fn all_mask(&self) -> u64 {
@@ -143,19 +282,99 @@ impl Checker {
         self.hypotheses
             .iter()
             .enumerate()
-            .filter(|(i, _)| mask >> i & 1 == 1)
+            .filter(|(i, _)| *i < 64 && mask >> i & 1 == 1)
             .map(|(_, h)| h.label.clone())
             .collect()
     }
 
-    /// Whether the hypotheses in force contradict each other (their ideal contains 1).
-    pub fn inconsistent(&mut self) -> bool {
-        let all = self.all_mask();
-        self.basis(all).map(|b| b.is_trivial()).unwrap_or(false)
+    fn all_labels(&self) -> String {
+        self.hypotheses.iter().map(|h| format!("({})", h.label)).collect::<Vec<_>>().join(", ")
     }
 
-    fn reduces_to_zero(&mut self, mask: u64, residuals: &[Poly]) -> Result<bool, BudgetExceeded> {
-        let basis = self.basis(mask)?;
+    /// Whether the hypotheses in force contradict each other (their ideal contains 1), or have no
+    /// real point by a sum-of-squares argument. Every hypothesis counts, however many there are.
+    pub fn consistency(&mut self) -> Consistency {
+        let key = Key::Prefix(self.hypotheses.len());
+        match self.cached_basis(key) {
+            Err(_) => return Consistency::Unknown,
+            Ok(b) if b.is_trivial() => return Consistency::Contradictory,
+            Ok(_) => {}
+        }
+        match self.real_basis(key) {
+            Err(_) => Consistency::Unknown,
+            Ok(r) => match &r.no_real_point {
+                Some(p) => Consistency::NoRealPoint(p.clone()),
+                None if r.basis.is_trivial() => Consistency::NoRealPoint(Poly::one()),
+                None => Consistency::Consistent,
+            },
+        }
+    }
+
+    /// Whether the hypotheses in force contradict each other (see [`Checker::consistency`]).
+    pub fn inconsistent(&mut self) -> bool {
+        matches!(self.consistency(), Consistency::Contradictory | Consistency::NoRealPoint(_))
+    }
+
+    /// Whether the last hypothesis follows from the ones before it (every generator of it is in
+    /// their ideal): it then says nothing new.
+    pub fn last_is_implied(&mut self) -> bool {
+        let n = self.hypotheses.len();
+        if n < 2 {
+            return false;
+        }
+        let Ok(before) = self.cached_basis(Key::Prefix(n - 1)) else { return false };
+        let last = &self.hypotheses[n - 1];
+        !last.generators.is_empty() && last.generators.iter().all(|g| before.contains(g))
+    }
+
+    /// Checks that the claim is defined somewhere where the hypotheses in force hold: `Err` with
+    /// the reason when a divisor is the zero polynomial or when their product vanishes at every
+    /// point of the hypotheses (over ℂ, or over ℝ by a sum of squares).
+    pub fn domain(&mut self, divisors: &[(String, Poly)]) -> Result<(), String> {
+        if let Some((text, _)) = divisors.iter().find(|(_, d)| d.is_zero()) {
+            return Err(format!("it divides by `{text}`, which is identically zero"));
+        }
+        if divisors.is_empty() || self.hypotheses.is_empty() {
+            return Ok(());
+        }
+        let key = Key::Prefix(self.hypotheses.len());
+        let Ok(real) = self.real_basis(key) else { return Ok(()) };
+        let labels = self.all_labels();
+        let nowhere = |texts: &str| {
+            format!("it divides by {texts}, which vanishes wherever the hypotheses in force, {labels}, hold")
+        };
+        let mut product = Poly::one();
+        for (text, d) in divisors {
+            // One divisor alone that vanishes on the hypotheses is the clearest message.
+            let r = real.basis.reduce(d);
+            if r.is_zero() || self.in_radical(real.basis.polys(), &r) == Some(true) {
+                return Err(nowhere(&format!("`{text}`")));
+            }
+            product = match product.checked_mul(d, 255, 100_000) {
+                Ok(p) => real.basis.reduce(&p),
+                Err(_) => return Ok(()),
+            };
+        }
+        if !product.is_zero() && product.as_constant().is_some() {
+            return Ok(());
+        }
+        if product.is_zero() || self.in_radical(real.basis.polys(), &product) == Some(true) {
+            let texts: Vec<String> = divisors.iter().map(|(t, _)| format!("`{t}`")).collect();
+            return Err(nowhere(&format!("the product of {}", texts.join(", "))));
+        }
+        Ok(())
+    }
+
+    fn reduces_to_zero(&mut self, key: Key, real: bool, residuals: &[Poly]) -> Result<bool, BudgetExceeded> {
+        let basis = if real {
+            let r = self.real_basis(key)?;
+            if r.no_real_point.is_some() {
+                return Ok(true);
+            }
+            Rc::new(r.basis.clone())
+        } else {
+            self.cached_basis(key)?
+        };
         let mut budget = Budget { steps_left: self.max_steps };
         for r in residuals {
             if !basis.reduce_with_budget(r, &mut budget)?.is_zero() {
@@ -165,55 +384,78 @@ impl Checker {
         Ok(true)
     }
 
-    /// The verdict on `lhs = rhs` under the hypotheses in force now.
+    /// The verdict on `lhs = rhs` under the hypotheses in force now, for a claim without divisors.
     pub fn check(&mut self, lhs: &Value, rhs: &Value, residuals: &[Poly]) -> Verdict {
+        self.check_defined(lhs, rhs, residuals, &[]).verdict
+    }
+
+    /// The verdict on `lhs = rhs` at the real points where the hypotheses in force hold and none
+    /// of `divisors` vanishes (the caller has checked with [`Checker::domain`] that there are some).
+    pub fn check_defined(
+        &mut self,
+        lhs: &Value,
+        rhs: &Value,
+        residuals: &[Poly],
+        divisors: &[Poly],
+    ) -> Outcome {
         if residuals.iter().all(Poly::is_zero) {
-            return Verdict::Holds;
+            return Verdict::Holds.into();
         }
-        if self.hypotheses.len() > self.max_hypotheses {
+        if self.hypotheses.len() > self.max_hypotheses.min(63) {
             return Verdict::Undecided(format!(
                 "{} hypotheses are in force, more than the limit `max_hypotheses` = {}; {}",
                 self.hypotheses.len(),
                 self.max_hypotheses,
                 crate::limits::Limits::how_to_raise("max_hypotheses")
-            ));
+            ))
+            .into();
         }
         let all = self.all_mask();
         let budget_msg = |e: BudgetExceeded| {
-            Verdict::Undecided(format!(
+            Outcome::from(Verdict::Undecided(format!(
                 "the reduction modulo the hypotheses exceeded its budget of {} steps (limit `max_groebner_steps`); {}",
                 e.steps,
                 crate::limits::Limits::how_to_raise("max_groebner_steps")
-            ))
+            )))
         };
-        match self.reduces_to_zero(all, residuals) {
-            Err(e) => return budget_msg(e),
-            Ok(true) => {
-                if self.basis(all).is_ok_and(|b| b.is_trivial()) {
-                    return Verdict::Undecided(format!(
-                        "the hypotheses in force ({}) contradict each other, so every claim would hold vacuously",
-                        self.labels(all).join(", ")
-                    ));
-                }
-                return match self.smallest_subset(all, residuals) {
-                    Ok(mask) => Verdict::HoldsUnder(self.labels(mask)),
-                    Err(e) => budget_msg(e),
-                };
-            }
-            Ok(false) => {}
+        if self.inconsistent() {
+            return Verdict::Undecided(format!(
+                "the hypotheses in force ({}) have no common real point, so every claim would hold vacuously",
+                self.labels(all).join(", ")
+            ))
+            .into();
         }
-        self.refute(all, lhs, rhs, residuals)
+        for real in [false, true] {
+            match self.reduces_to_zero(Key::Mask(all), real, residuals) {
+                Err(e) => return budget_msg(e),
+                Ok(true) => {
+                    return match self.smallest_subset(all, real, residuals) {
+                        Ok(mask) => {
+                            Outcome { verdict: Verdict::HoldsUnder(self.labels(mask)), over_reals: real }
+                        }
+                        Err(e) => budget_msg(e),
+                    };
+                }
+                Ok(false) => {}
+            }
+        }
+        self.refute(all, lhs, rhs, residuals, divisors).into()
     }
 
     /// The smallest subset of `all` modulo which the residuals vanish: exhaustive by size for
     /// up to `max_subset_search` hypotheses, else greedy removal (minimal, perhaps not minimum).
-    fn smallest_subset(&mut self, all: u64, residuals: &[Poly]) -> Result<u64, BudgetExceeded> {
+    fn smallest_subset(&mut self, all: u64, real: bool, residuals: &[Poly]) -> Result<u64, BudgetExceeded> {
         let n = self.hypotheses.len();
+        // A subset whose real closure works but whose plain basis would too is found plain first.
+        let works = |me: &mut Self, m: u64| -> Result<bool, BudgetExceeded> {
+            Ok(me.reduces_to_zero(Key::Mask(m), false, residuals)?
+                || real && me.reduces_to_zero(Key::Mask(m), true, residuals)?)
+        };
         if n <= self.max_subset_search {
             let mut masks: Vec<u64> = (1..=all).collect();
             masks.sort_by_key(|m| (m.count_ones(), *m));
             for m in masks {
-                if self.reduces_to_zero(m, residuals)? {
+                if works(self, m)? {
                     return Ok(m);
                 }
             }
@@ -222,7 +464,7 @@ impl Checker {
         let mut mask = all;
         for i in 0..n {
             let without = mask & !(1 << i);
-            if without != 0 && self.reduces_to_zero(without, residuals)? {
+            if without != 0 && works(self, without)? {
                 mask = without;
             }
         }
@@ -233,35 +475,50 @@ impl Checker {
     /// trick, exactly when 1 is in the ideal of `generators` and `1 − t·r`, `t` a fresh variable.
     /// `None` when the budget runs out or no variable is left.
     fn in_radical(&self, generators: &[Poly], r: &Poly) -> Option<bool> {
-        let fresh = generators.iter().chain([r]).filter_map(Poly::max_var).map(|v| v.0).max().unwrap_or(0);
-        let t = Poly::var(Var(fresh.checked_add(1)?));
+        let fresh = generators
+            .iter()
+            .chain([r])
+            .filter_map(Poly::max_var)
+            .map(|v| usize::from(v.0) + 1)
+            .max()
+            .unwrap_or(0)
+            .max(self.next_fresh);
+        let t = Poly::var(Var(u16::try_from(fresh).ok()?));
         let mut gens = generators.to_vec();
         gens.push(Poly::one().sub(&t.mul(r)));
         let mut budget = Budget { steps_left: self.max_steps };
         GroebnerBasis::new(&gens, &mut budget).ok().map(|b| b.is_trivial())
     }
 
-    fn refute(&mut self, all: u64, lhs: &Value, rhs: &Value, residuals: &[Poly]) -> Verdict {
-        let basis = match self.basis(all) {
+    fn refute(
+        &mut self,
+        all: u64,
+        lhs: &Value,
+        rhs: &Value,
+        residuals: &[Poly],
+        divisors: &[Poly],
+    ) -> Verdict {
+        let basis = match self.real_basis(Key::Mask(all)) {
             Ok(b) => b,
             Err(e) => {
                 return Verdict::Undecided(format!("Gröbner basis budget exceeded ({} steps)", e.steps));
             }
         };
-        let reduced: Vec<Poly> = residuals.iter().map(|r| basis.reduce(r)).collect();
+        let reduced: Vec<Poly> = residuals.iter().map(|r| basis.basis.reduce(r)).collect();
         // Sample on the hypotheses as written: their simple shapes (a vanishing variable, a sum of
-        // squares) are what the sampler can solve; the basis may have mixed them.
-        let generators: Vec<Poly> = self
-            .hypotheses
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| all >> i & 1 == 1)
-            .flat_map(|(_, h)| h.generators.iter().cloned())
-            .collect();
+        // squares) are what the sampler can solve; the basis may have mixed them. A point must
+        // also keep every divisor of the hypotheses and of the claim nonzero.
+        let hyps: Vec<&Hypothesis> =
+            self.hypotheses.iter().enumerate().filter(|(i, _)| all >> i & 1 == 1).map(|(_, h)| h).collect();
+        let generators: Vec<Poly> = hyps.iter().flat_map(|h| h.generators.iter().cloned()).collect();
+        let nonzero: Vec<&Poly> = hyps.iter().flat_map(|h| h.divisors.iter()).chain(divisors).collect();
         let nvars = self.nvars;
         let mut found = None;
         let point = sample::find_point(&generators, nvars, 48, &mut |p| {
-            for (i, r) in reduced.iter().enumerate() {
+            if nonzero.iter().any(|d| d.eval(p).is_zero()) {
+                return false;
+            }
+            for (i, r) in residuals.iter().enumerate() {
                 if r.is_zero() {
                     continue;
                 }
@@ -277,11 +534,11 @@ impl Checker {
         });
         let (Some(point), Some((i, a, b))) = (point, found) else {
             let first = reduced.iter().position(|r| !r.is_zero()).unwrap_or(0);
-            let certificate = match self.in_radical(&generators, &reduced[first]) {
+            let certificate = match self.in_radical(basis.basis.polys(), &reduced[first]) {
                 Some(false) => format!(
                     "; it is not in the radical of the hypotheses' ideal ({RADICAL_TEST}), so the two \
-                     sides differ at some complex point where the hypotheses hold: the claim is false, \
-                     but no counterexample with rational coordinates exists or was found"
+                     sides differ at some complex point where the hypotheses hold: false over ℂ, but \
+                     over the reals not decided"
                 ),
                 Some(true) => format!(
                     "; a power of it is in the hypotheses' ideal ({RADICAL_TEST}), so the two sides \
@@ -291,21 +548,31 @@ impl Checker {
             };
             return Verdict::Undecided(format!(
                 "{} does not reduce to zero modulo the hypotheses in force, but no rational point \
-                 was found where they hold and the two sides differ{certificate}",
+                 was found where they hold, no divisor vanishes and the two sides differ{certificate}",
                 lhs.shape.entry_name(first)
             ));
         };
-        // Report only the variables that matter: those of the hypotheses and both sides.
+        // Report only the variables that matter: those of the hypotheses, the divisors and both
+        // sides (never a Rabinowitsch variable: it is 1/d, fixed by the point).
         let mut used: Vec<Var> = Vec::new();
-        for p in generators.iter().chain(&lhs.num).chain(&rhs.num).chain([&lhs.den, &rhs.den]) {
+        for p in generators.iter().chain(&lhs.num).chain(&rhs.num).chain([&lhs.den, &rhs.den]).chain(nonzero)
+        {
             used.extend(p.vars());
         }
+        used.retain(|v| usize::from(v.0) < nvars);
         used.sort();
         used.dedup();
+        // The residual shown is reduced modulo the hypotheses unless that brought in a
+        // Rabinowitsch variable, which has no name.
+        let shown = if reduced[i].vars().iter().all(|v| usize::from(v.0) < nvars) {
+            reduced[i].clone()
+        } else {
+            residuals[i].clone()
+        };
         Verdict::Fails(Box::new(Failure {
             entry: lhs.shape.entry_name(i),
             entry_index: i,
-            residual: reduced[i].clone(),
+            residual: shown,
             hypotheses: self.labels(all),
             point: used.into_iter().map(|v| (v, point[v.0 as usize].clone())).collect(),
             lhs_value: a,
@@ -340,7 +607,19 @@ mod tests {
     }
 
     fn hyp(label: &str, generators: Vec<Poly>) -> Hypothesis {
-        Hypothesis { label: label.to_string(), generators, span: Span::default() }
+        Hypothesis {
+            label: label.to_string(),
+            generators,
+            divisors: Vec::new(),
+            saturating: Vec::new(),
+            span: Span::default(),
+        }
+    }
+
+    impl Checker {
+        fn assume_ok(&mut self, h: Hypothesis) {
+            self.assume(h).expect("variables left");
+        }
     }
 
     /// The verdict on the scalar claim `lhs = rhs`.
@@ -352,8 +631,8 @@ mod tests {
     /// x² + y² − 1 (the unit circle) as (C), y as (Y): three variables x, y, z.
     fn circle_and_axis() -> Checker {
         let mut ch = Checker::new(10_000, 3);
-        ch.assume(hyp("C", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).sub(&c(1))]));
-        ch.assume(hyp("Y", vec![v(1)]));
+        ch.assume_ok(hyp("C", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).sub(&c(1))]));
+        ch.assume_ok(hyp("Y", vec![v(1)]));
         ch
     }
 
@@ -418,7 +697,7 @@ mod tests {
         ch.set_nvars(3);
         let (x, y, z) = (v(0), v(1), v(2));
         let circle = x.mul(&x).add(&y.mul(&y)).sub(&c(1));
-        ch.assume(hyp("C", vec![circle.clone()]));
+        ch.assume_ok(hyp("C", vec![circle.clone()]));
         // A vector claim whose second entry is false on the circle.
         let lhs = Value::new(Shape::Vector, vec![x.mul(&x), x.clone(), z.clone()]);
         let rhs = Value::new(Shape::Vector, vec![c(1).sub(&y.mul(&y)), y.clone(), z.clone()]);
@@ -439,19 +718,109 @@ mod tests {
     #[test]
     fn contradictory_hypotheses_decide_nothing() {
         let mut ch = Checker::new(10_000, 1);
-        ch.assume(hyp("Z", vec![v(0)]));
-        ch.assume(hyp("O", vec![v(0).sub(&c(1))]));
+        ch.assume_ok(hyp("Z", vec![v(0)]));
+        ch.assume_ok(hyp("O", vec![v(0).sub(&c(1))]));
         assert!(ch.inconsistent());
         let Verdict::Undecided(why) = verdict(&mut ch, c(0), c(1)) else { panic!("vacuous") };
-        assert!(why.contains("contradict") && why.contains("Z, O"), "{why}");
+        assert!(why.contains("no common real point") && why.contains("Z, O"), "{why}");
+        assert_eq!(ch.consistency(), Consistency::Contradictory);
+    }
+
+    #[test]
+    fn hypotheses_without_a_real_point_are_found_by_a_sum_of_squares() {
+        // x² + y² = −1 has complex points but no real one: every claim would hold vacuously.
+        let mut ch = Checker::new(10_000, 2);
+        ch.assume_ok(hyp("I", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).add(&c(1))]));
+        let Consistency::NoRealPoint(p) = ch.consistency() else { panic!("no real point") };
+        assert_eq!(p, v(0).mul(&v(0)).add(&v(1).mul(&v(1))).add(&c(1)));
+        let Verdict::Undecided(why) = verdict(&mut ch, v(0), c(5)) else { panic!("vacuous") };
+        assert!(why.contains("no common real point"), "{why}");
+        // The same through the basis: x = y and x² + y² = −2 leave y² + 1 = 0.
+        let mut ch = Checker::new(10_000, 2);
+        ch.assume_ok(hyp("A", vec![v(0).sub(&v(1))]));
+        ch.assume_ok(hyp("B", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).add(&c(2))]));
+        assert!(matches!(ch.consistency(), Consistency::NoRealPoint(_)), "{:?}", ch.consistency());
+    }
+
+    #[test]
+    fn a_vanishing_sum_of_squares_forces_each_square_to_vanish_over_the_reals() {
+        // x² + y² = 0 implies x = 0 over ℝ (not over ℂ: x = i, y = 1).
+        let mut ch = Checker::new(10_000, 2);
+        ch.assume_ok(hyp("S", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1)))]));
+        assert_eq!(ch.consistency(), Consistency::Consistent);
+        let lhs = Value::scalar(v(0));
+        let rhs = Value::scalar(Poly::zero());
+        let out = ch.check_defined(&lhs, &rhs, &[v(0)], &[]);
+        assert_eq!(out, Outcome { verdict: Verdict::HoldsUnder(vec!["S".into()]), over_reals: true });
+        // A unit quaternion with q0 = 1 has q1 = 0.
+        let mut ch = Checker::new(10_000, 4);
+        let n2 = (0..4).fold(Poly::zero(), |a, i| a.add(&v(i).mul(&v(i))));
+        ch.assume_ok(hyp("U", vec![n2.sub(&c(1))]));
+        ch.assume_ok(hyp("W", vec![v(0).sub(&c(1))]));
+        let out = ch.check_defined(&Value::scalar(v(1)), &rhs, &[v(1)], &[]);
+        assert_eq!(
+            out,
+            Outcome { verdict: Verdict::HoldsUnder(vec!["U".into(), "W".into()]), over_reals: true }
+        );
+        // But q1 = 1 is still refuted (it is false), never "holds".
+        let out = ch.check_defined(&Value::scalar(v(1)), &Value::scalar(c(1)), &[v(1).sub(&c(1))], &[]);
+        assert!(!out.verdict.holds(), "{out:?}");
+    }
+
+    #[test]
+    fn a_claim_defined_nowhere_on_the_hypotheses_is_refused() {
+        let mut ch = Checker::new(10_000, 2);
+        // No hypotheses: only the zero polynomial is refused.
+        assert!(ch.domain(&[("x".into(), v(0))]).is_ok());
+        assert!(ch.domain(&[("x − x".into(), Poly::zero())]).unwrap_err().contains("identically zero"));
+        ch.assume_ok(hyp("X", vec![v(0).sub(&c(1))]));
+        let why = ch.domain(&[("x − 1".into(), v(0).sub(&c(1)))]).unwrap_err();
+        assert!(why.contains("`x − 1`") && why.contains("(X)"), "{why}");
+        assert!(ch.domain(&[("x".into(), v(0))]).is_ok());
+        // A product that vanishes though neither factor does alone: x y = 0 with x and y.
+        let mut ch = Checker::new(10_000, 2);
+        ch.assume_ok(hyp("P", vec![v(0).mul(&v(1))]));
+        assert!(ch.domain(&[("x".into(), v(0))]).is_ok());
+        let why = ch.domain(&[("x".into(), v(0)), ("y".into(), v(1))]).unwrap_err();
+        assert!(why.contains("product"), "{why}");
+        // Over the reals: x² + y² = 0 leaves only the origin, where x vanishes.
+        let mut ch = Checker::new(10_000, 2);
+        ch.assume_ok(hyp("S", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1)))]));
+        assert!(ch.domain(&[("x".into(), v(0))]).is_err());
+    }
+
+    #[test]
+    fn hypothesis_divisors_restrict_the_hypothesis() {
+        // (x y − y)/(x − 1) = 0 means y = 0 where x ≠ 1: y = 0 holds under it.
+        let mut ch = Checker::new(10_000, 2);
+        let mut h = hyp("D", vec![v(0).mul(&v(1)).sub(&v(1))]);
+        h.divisors = vec![v(0).sub(&c(1))];
+        ch.assume_ok(h);
+        assert_eq!(ch.hypotheses()[0].saturating.len(), 1);
+        assert_eq!(verdict(&mut ch, v(1), c(0)), Verdict::HoldsUnder(vec!["D".into()]));
+        // And a false claim is refuted at a point off x = 1.
+        let Verdict::Fails(f) = verdict(&mut ch, v(0), c(1)) else { panic!("x = 1 is excluded") };
+        let x = f.point.iter().find(|(var, _)| *var == Var(0)).map(|(_, x)| x.clone());
+        assert_ne!(x, Some(Rational::one()));
+    }
+
+    #[test]
+    fn a_counterexample_keeps_the_claims_divisors_nonzero() {
+        // 1/(1/x) = x + 1 is false everywhere it is defined; the point must not have x = 0.
+        let mut ch = Checker::new(10_000, 1);
+        let lhs = Value::scalar(v(0));
+        let rhs = Value::scalar(v(0).add(&c(1)));
+        let out = ch.check_defined(&lhs, &rhs, &[c(-1)], &[v(0)]);
+        let Verdict::Fails(f) = out.verdict else { panic!("false") };
+        assert!(f.point.iter().all(|(_, x)| !x.is_zero()), "{:?}", f.point);
     }
 
     #[test]
     fn too_many_hypotheses_are_undecided_with_the_limit_named() {
         let mut ch = Checker::with_limits(10_000, 1, 2);
-        ch.assume(hyp("A", vec![v(0)]));
+        ch.assume_ok(hyp("A", vec![v(0)]));
         assert_eq!(verdict(&mut ch, v(0), c(0)), Verdict::HoldsUnder(vec!["A".into()]));
-        ch.assume(hyp("B", vec![v(1)]));
+        ch.assume_ok(hyp("B", vec![v(1)]));
         let Verdict::Undecided(why) = verdict(&mut ch, v(0), c(0)) else { panic!("over the limit") };
         assert!(why.contains("max_hypotheses") && why.contains("2 hypotheses"), "{why}");
         // An identity needs no hypotheses, so the limit does not matter.
@@ -462,7 +831,7 @@ mod tests {
     fn an_exhausted_reduction_budget_is_undecided() {
         let mut ch = Checker::new(1, 3);
         let (x, y, z) = (v(0), v(1), v(2));
-        ch.assume(hyp("P", vec![x.mul(&y).sub(&z), y.mul(&z).sub(&x), z.mul(&x).sub(&y)]));
+        ch.assume_ok(hyp("P", vec![x.mul(&y).sub(&z), y.mul(&z).sub(&x), z.mul(&x).sub(&y)]));
         let Verdict::Undecided(why) = verdict(&mut ch, x.mul(&y).mul(&z), x.mul(&x)) else {
             panic!("one step is not enough")
         };
@@ -474,7 +843,7 @@ mod tests {
         // Twelve hypotheses vi = i; the claim v3 + v7 = 10 needs exactly two of them.
         let mut ch = Checker::new(10_000, 12);
         for i in 0..12 {
-            ch.assume(hyp(&format!("H{i}"), vec![v(i).sub(&c(i64::from(i)))]));
+            ch.assume_ok(hyp(&format!("H{i}"), vec![v(i).sub(&c(i64::from(i)))]));
         }
         assert_eq!(
             verdict(&mut ch, v(3).add(&v(7)), c(10)),
@@ -490,9 +859,9 @@ mod tests {
         // x = 0 follows from (X) alone, or from (D) and (Y) together. Removing hypotheses one by
         // one in file order would drop (X) first and end with two.
         let mut ch = Checker::new(10_000, 2);
-        ch.assume(hyp("X", vec![v(0)]));
-        ch.assume(hyp("D", vec![v(0).sub(&v(1))]));
-        ch.assume(hyp("Y", vec![v(1)]));
+        ch.assume_ok(hyp("X", vec![v(0)]));
+        ch.assume_ok(hyp("D", vec![v(0).sub(&v(1))]));
+        ch.assume_ok(hyp("Y", vec![v(1)]));
         assert_eq!(verdict(&mut ch, v(0), c(0)), Verdict::HoldsUnder(vec!["X".into()]));
     }
 
@@ -500,8 +869,8 @@ mod tests {
     fn a_counterexample_satisfies_every_hypothesis_in_force() {
         // On the circle with z = 2, z x = 2 y is false; the point must have z = 2 as well.
         let mut ch = Checker::new(10_000, 3);
-        ch.assume(hyp("C", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).sub(&c(1))]));
-        ch.assume(hyp("Z", vec![v(2).sub(&c(2))]));
+        ch.assume_ok(hyp("C", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).sub(&c(1))]));
+        ch.assume_ok(hyp("Z", vec![v(2).sub(&c(2))]));
         let Verdict::Fails(f) = verdict(&mut ch, v(2).mul(&v(0)), c(2).mul(&v(1))) else { panic!("false") };
         assert_eq!(f.hypotheses, ["C".to_string(), "Z".to_string()]);
         let mut point = vec![Rational::new(0, 1).unwrap(); 3];
@@ -515,16 +884,17 @@ mod tests {
 
     #[test]
     fn without_a_rational_point_the_verdict_is_undecided_and_names_the_entry() {
-        // x² + y² = −1 has no rational (or real) point, yet is consistent over the rationals'
-        // algebraic closure: a false claim under it is undecided, never "holds".
+        // x² + y² = 3 has real points but no rational one: a false claim under it is undecided
+        // (false over ℂ, not decided over ℝ), never "holds".
         let mut ch = Checker::new(10_000, 2);
-        ch.assume(hyp("I", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).add(&c(1))]));
+        ch.assume_ok(hyp("I", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).sub(&c(3))]));
         let lhs = Value::new(Shape::Vector, vec![c(0), v(0), c(0)]);
         let rhs = Value::new(Shape::Vector, vec![c(0), c(0), c(0)]);
         let residuals: Vec<Poly> = lhs.num.iter().zip(&rhs.num).map(|(a, b)| a.sub(b)).collect();
         let Verdict::Undecided(why) = ch.check(&lhs, &rhs, &residuals) else { panic!("no point exists") };
         assert!(why.starts_with(&Shape::Vector.entry_name(1)), "{why}");
         assert!(why.contains("not in the radical") && why.contains(RADICAL_TEST), "{why}");
+        assert!(why.contains("over the reals not decided") && !why.contains("the claim is false"), "{why}");
     }
 
     #[test]
@@ -535,12 +905,12 @@ mod tests {
         let half = Poly::constant(Rational::new(1, 2).unwrap());
         let h = v(0).mul(&v(0)).scale(&Rational::new(2, 1).unwrap()).sub(&c(1));
         let mut ch = Checker::new(10_000, 1);
-        ch.assume(hyp("H", vec![h.clone()]));
+        ch.assume_ok(hyp("H", vec![h.clone()]));
         assert_eq!(verdict(&mut ch, v(0).mul(&v(0)), half.clone()), Verdict::HoldsUnder(vec!["H".into()]));
         let Verdict::Undecided(why) = verdict(&mut ch, v(0), c(0)) else { panic!("irrational points") };
         assert!(why.contains("not in the radical"), "{why}");
         let mut ch = Checker::new(10_000, 1);
-        ch.assume(hyp("H2", vec![h.mul(&h)]));
+        ch.assume_ok(hyp("H2", vec![h.mul(&h)]));
         let Verdict::Undecided(why) = verdict(&mut ch, v(0).mul(&v(0)), half) else {
             panic!("not by membership")
         };

@@ -854,7 +854,9 @@ fn check_pair(r: &Replay, hyps: &[usize], lhs: &Value, rhs: &Value, bounds: Boun
     let mut checker =
         Checker::with_limits(r.limits().max_groebner_steps, r.limits().max_hypotheses, r.vars.len());
     for &i in hyps {
-        checker.assume(r.hypotheses()[i].clone());
+        if let Err(why) = checker.assume(r.hypotheses()[i].clone()) {
+            return Verdict::Undecided(why);
+        }
     }
     match lhs.residual(rhs, bounds) {
         Ok(res) => checker.check(lhs, rhs, &res),

@@ -15,7 +15,7 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 use crate::algebra::{Poly, Rational, Var};
-use crate::check::{Checker, Hypothesis, Verdict};
+use crate::check::{Checker, Consistency, Hypothesis, Verdict};
 use crate::diag::{Diagnostic, Severity, Span};
 use crate::limits::Limits;
 use crate::lower::{self, Binding, Env, Lowering};
@@ -64,6 +64,8 @@ pub enum ItemKind {
 
 /// One link `lhs = rhs` of a claim.
 pub struct Link {
+    /// Which link of the statement's chain this is: `chain[window] = chain[window + 1]`.
+    pub window: usize,
     pub lhs_span: Span,
     pub rhs_span: Span,
     /// The worst verdict over all readings.
@@ -72,6 +74,11 @@ pub struct Link {
     pub chains: Vec<ChainReport>,
     /// One verdict per reading, when there is more than one.
     pub readings: Vec<(String, Verdict)>,
+    /// The grouping picked for each unbracketed × chain, per reading (one entry per reading
+    /// checked, in the order of `readings`; one entry when there is a single reading).
+    pub picks: Vec<Vec<usize>>,
+    /// Some *holds under* needed the real argument of a vanishing sum of squares.
+    pub over_reals: bool,
     /// Denominators the claim divides by, which must not vanish (`|q|² ≠ 0`).
     pub side_conditions: Vec<String>,
     /// The values compared (first reading): what the docs show as the expanded entries.
@@ -761,8 +768,9 @@ impl<'s> Replayer<'s> {
                 return;
             }
         };
+        let Some(divisors) = self.divisors(&[l, r], &[], stmt.span) else { return };
         let generators: Vec<Poly> = residuals.into_iter().filter(|p| !p.is_zero()).collect();
-        if generators.is_empty() {
+        if generators.is_empty() && divisors.is_empty() {
             self.diags.push(
                 Diagnostic::warning(
                     "hypothesis",
@@ -772,22 +780,89 @@ impl<'s> Replayer<'s> {
                 .with_label("trivial hypothesis"),
             );
         }
-        self.checker.assume(Hypothesis { label: label.text.clone(), generators, span: stmt.span });
-        if self.checker.inconsistent() {
-            let labels: Vec<String> =
-                self.checker.hypotheses().iter().map(|h| format!("({})", h.label)).collect();
-            self.diags.push(
-                Diagnostic::error(
-                    "hypothesis",
-                    stmt.span,
-                    format!("the hypotheses {} contradict each other", labels.join(", ")),
-                )
-                .with_label("no point satisfies all hypotheses in force")
-                .with_note(
-                    "every claim after this would hold vacuously; versor reports those claims as undecided",
-                ),
-            );
+        let h = Hypothesis {
+            label: label.text.clone(),
+            generators,
+            divisors: divisors.into_iter().map(|(_, p)| p).collect(),
+            saturating: Vec::new(),
+            span: stmt.span,
+        };
+        if let Err(why) = self.checker.assume(h) {
+            self.diags.push(Diagnostic::error("limit", stmt.span, why).with_label("too many divisors"));
+            return;
         }
+        let labels: String = {
+            let all: Vec<String> =
+                self.checker.hypotheses().iter().map(|h| format!("({})", h.label)).collect();
+            all.join(", ")
+        };
+        let vacuous = "every claim after this would hold vacuously; versor reports those claims as undecided";
+        match self.checker.consistency() {
+            Consistency::Contradictory => {
+                let msg = format!("the hypotheses {} contradict each other", labels);
+                self.diags.push(
+                    Diagnostic::error("hypothesis", stmt.span, msg)
+                        .with_label("no point satisfies all hypotheses in force")
+                        .with_note(vacuous),
+                );
+            }
+            Consistency::NoRealPoint(p) => {
+                let shown = crate::check::show(&p, crate::algebra::PolyStyle::Unicode, &self.env.vars);
+                let msg = format!("the hypotheses {} have no real point", labels);
+                self.diags.push(
+                    Diagnostic::error("hypothesis", stmt.span, msg)
+                        .with_label("no real point satisfies all hypotheses in force")
+                        .with_note(format!(
+                            "they imply {shown} = 0, but that is a sum of squares plus a positive \
+                             constant, which is positive at every real point (symbols are real numbers)"
+                        ))
+                        .with_note(vacuous),
+                );
+            }
+            Consistency::Consistent if self.checker.last_is_implied() => {
+                let msg =
+                    format!("({}) follows from the hypotheses before it, so it adds nothing", label.text);
+                self.diags.push(
+                    Diagnostic::warning("hypothesis", stmt.span, msg)
+                        .with_label("implied by the hypotheses in force"),
+                );
+            }
+            Consistency::Consistent | Consistency::Unknown => {}
+        }
+    }
+
+    /// The divisors the values of `roots` rely on, by the text where each was written (`written`:
+    /// where this statement divides by a node; else where the node was first written): a divisor
+    /// that is the zero polynomial is an error at its span (`None`).
+    fn divisors(&mut self, roots: &[Id], written: &[(Span, Id)], span: Span) -> Option<Vec<(String, Poly)>> {
+        let bounds = self.bounds();
+        let found = match self.prog.divisors(roots, bounds) {
+            Ok(d) => d,
+            Err(e) => {
+                let d = self.eval_diag(&e);
+                self.diags.push(d);
+                return None;
+            }
+        };
+        let mut out = Vec::with_capacity(found.len());
+        for (id, p) in found {
+            let at = written.iter().find(|(_, w)| *w == id).map_or(self.prog.node(id).span, |(s, _)| *s);
+            let at = if at.end > at.start { at } else { span };
+            let text = self.text(at).trim().to_string();
+            if p.is_zero() {
+                self.diags.push(
+                    Diagnostic::error(
+                        "domain",
+                        at,
+                        format!("division by zero: `{text}` is identically zero"),
+                    )
+                    .with_label("this divisor is 0 for every value of the symbols"),
+                );
+                return None;
+            }
+            out.push((text, p));
+        }
+        Some(out)
     }
 
     /// A literal `0` compared with a vector, quaternion or matrix is the zero of that kind, as in
@@ -850,19 +925,25 @@ impl<'s> Replayer<'s> {
     /// false (the printed form of an erratum) errors go to `sink` instead of the file.
     fn links(&mut self, chain: &[ast::Expr], sink: &mut Vec<Diagnostic>, report: bool) -> Vec<Link> {
         let mut links = Vec::new();
-        for pair in chain.windows(2) {
+        let mut broken = false;
+        for (window, pair) in chain.windows(2).enumerate() {
             let before = self.diags.len();
-            if let Some(link) = self.link(&pair[0], &pair[1]) {
-                links.push(link);
+            match self.link(&pair[0], &pair[1], window) {
+                Some(link) => links.push(link),
+                None => broken = true,
             }
             if !report {
                 sink.extend(self.diags.drain(before..));
             }
         }
+        // A chain states all its links at once: one ill-formed link leaves no verdict standing.
+        if broken {
+            links.clear();
+        }
         links
     }
 
-    fn link(&mut self, lhs: &ast::Expr, rhs: &ast::Expr) -> Option<Link> {
+    fn link(&mut self, lhs: &ast::Expr, rhs: &ast::Expr, window: usize) -> Option<Link> {
         let mut lens = Vec::new();
         lower::chains(lhs, &mut lens);
         let n_lhs = lens.len();
@@ -885,6 +966,8 @@ impl<'s> Replayer<'s> {
         }
         let total = total.unwrap_or(1);
         let mut readings = Vec::new();
+        let mut reading_picks = Vec::new();
+        let mut over_reals = false;
         let mut first_values = None;
         let mut first_nodes = None;
         let mut side_conditions: Vec<String> = Vec::new();
@@ -897,18 +980,18 @@ impl<'s> Replayer<'s> {
                 picks.push(rest % c);
                 rest /= c;
             }
-            let (l_id, r_id, divisors, errs) = {
+            let (l_id, r_id, written, errs) = {
                 let mut low =
                     Lowering::new(&mut self.prog, &self.env, self.source, self.limits, &picks[..n_lhs]);
                 let l = low.expr(lhs);
-                let mut divs = std::mem::take(&mut low.divisors);
+                let mut written = std::mem::take(&mut low.divisors);
                 let mut errs = std::mem::take(&mut low.diags);
                 let mut low =
                     Lowering::new(&mut self.prog, &self.env, self.source, self.limits, &picks[n_lhs..]);
                 let rr = low.expr(rhs);
-                divs.extend(std::mem::take(&mut low.divisors));
+                written.extend(std::mem::take(&mut low.divisors));
                 errs.extend(std::mem::take(&mut low.diags));
-                (l, rr, divs, errs)
+                (l, rr, written, errs)
             };
             if !errs.is_empty() {
                 self.diags.extend(errs);
@@ -925,11 +1008,14 @@ impl<'s> Replayer<'s> {
             }
             if !self.checking {
                 return Some(Link {
+                    window,
                     lhs_span: lhs.span,
                     rhs_span: rhs.span,
                     verdict: Verdict::Undecided(NOT_CHECKED.to_string()),
                     chains: Vec::new(),
                     readings: Vec::new(),
+                    picks: vec![picks],
+                    over_reals: false,
                     side_conditions: Vec::new(),
                     values: None,
                     nodes: Some((l_id, r_id)),
@@ -945,14 +1031,33 @@ impl<'s> Replayer<'s> {
                     return None;
                 }
             };
-            let verdict = self.checker.check(&lv, &rv, &residuals);
-            for (span, _) in divisors {
-                let c = format!("{} ≠ 0", self.text(span));
+            let divisors = self.divisors(&[l_id, r_id], &written, lhs.span.to(rhs.span))?;
+            if let Err(why) = self.checker.domain(&divisors) {
+                self.diags.push(
+                    Diagnostic::error(
+                        "domain",
+                        lhs.span.to(rhs.span),
+                        format!("this claim is defined nowhere: {why}"),
+                    )
+                    .with_label("no point where this is defined")
+                    .with_note(
+                        "a verdict is a statement about the real points where the hypotheses hold and no \
+                         divisor vanishes; there are none here",
+                    ),
+                );
+                return None;
+            }
+            let polys: Vec<Poly> = divisors.iter().map(|(_, p)| p.clone()).collect();
+            let outcome = self.checker.check_defined(&lv, &rv, &residuals, &polys);
+            over_reals |= outcome.over_reals;
+            for (text, _) in divisors {
+                let c = format!("{text} ≠ 0");
                 if !side_conditions.contains(&c) {
                     side_conditions.push(c);
                 }
             }
-            readings.push((reading_text(self.source, lhs, rhs, &picks), verdict));
+            readings.push((reading_text(self.source, lhs, rhs, &picks), outcome.verdict));
+            reading_picks.push(picks);
             if first_values.is_none() {
                 first_values = Some((lv, rv));
                 first_nodes = Some((l_id, r_id));
@@ -989,11 +1094,14 @@ impl<'s> Replayer<'s> {
         }
         let readings = if readings.len() > 1 { readings } else { Vec::new() };
         Some(Link {
+            window,
             lhs_span: lhs.span,
             rhs_span: rhs.span,
             verdict,
             chains,
             readings,
+            picks: reading_picks,
+            over_reals,
             side_conditions,
             values: first_values,
             nodes: first_nodes,

@@ -145,6 +145,51 @@ impl Program {
         self.memo[root.0 as usize].clone().expect("root was evaluated")
     }
 
+    /// Every divisor that the values of `roots` rely on, however deep (inside definitions too):
+    /// for `a / s` the numerator of `s`, for `s⁻¹` the numerator of `s`, for `q⁻¹` that of
+    /// `|q|²`. Each value's denominator is a product of these, so where none vanishes every
+    /// value is defined. Returned with the node whose value is divided by, in id order.
+    pub fn divisors(&mut self, roots: &[Id], bounds: Bounds) -> Result<Vec<(Id, Poly)>, EvalError> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<Id> = roots.to_vec();
+        let mut found: Vec<Id> = Vec::new();
+        while let Some(id) = stack.pop() {
+            let i = id.0 as usize;
+            if std::mem::replace(&mut seen[i], true) {
+                continue;
+            }
+            match &self.nodes[i].op {
+                Op::Div(_, s) => found.push(*s),
+                Op::Inverse(a) => found.push(*a),
+                _ => {}
+            }
+            for_each_child(&self.nodes[i].op, |c| stack.push(c));
+        }
+        found.sort();
+        found.dedup();
+        let mut out = Vec::with_capacity(found.len());
+        for id in found {
+            let v = self.eval(id, bounds)?;
+            let d = if v.shape == Shape::Scalar {
+                v.num[0].clone()
+            } else {
+                // |q|² of the numerators: the denominator's square is nonzero already.
+                let mut s = Poly::zero();
+                for p in &v.num {
+                    let sq = p
+                        .checked_mul(p, bounds.max_degree, bounds.max_terms)
+                        .map_err(|what| EvalError::Limit { span: self.nodes[id.0 as usize].span, what })?;
+                    s = s.add(&sq);
+                }
+                s
+            };
+            if !out.iter().any(|(_, p)| *p == d) {
+                out.push((id, d));
+            }
+        }
+        Ok(out)
+    }
+
     fn get(&self, id: Id) -> Result<Rc<Value>, EvalError> {
         self.memo[id.0 as usize].clone().expect("children are evaluated before parents")
     }

@@ -118,13 +118,23 @@ fn main_job() -> ExitCode {
     if replay.verified() { ExitCode::SUCCESS } else { ExitCode::FAILURE }
 }
 
-/// Writes to standard output; a closed pipe (`versor | head`) ends the program quietly.
+/// Set once standard output is a closed pipe: later output is dropped.
+static CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Writes to standard output. A closed pipe (`versor | head`) drops the rest of the output
+/// quietly, but the exit status stays the verdict's: a failing run never exits 0 because its
+/// reader stopped reading.
 fn out(text: &str) {
     use std::io::Write;
+    use std::sync::atomic::Ordering;
+    if CLOSED.load(Ordering::Relaxed) {
+        return;
+    }
     let mut stdout = std::io::stdout().lock();
     if let Err(e) = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
         if e.kind() == std::io::ErrorKind::BrokenPipe {
-            std::process::exit(0);
+            CLOSED.store(true, Ordering::Relaxed);
+            return;
         }
         eprintln!("versor: cannot write the output: {e}");
         std::process::exit(2);

@@ -75,7 +75,11 @@ fn reduce(
 
 /// Cofactors `c` with `target = Σ c[i]·generators[i]`, or `None` when `target` is not in the
 /// ideal; `Err` when the budget runs out first.
-pub fn express(generators: &[Poly], target: &Poly, budget: &mut Budget) -> Result<Option<Vec<Poly>>, BudgetExceeded> {
+pub fn express(
+    generators: &[Poly],
+    target: &Poly,
+    budget: &mut Budget,
+) -> Result<Option<Vec<Poly>>, BudgetExceeded> {
     let n = generators.len();
     let mut used = 0u64;
     let mut basis: Vec<Tracked> = Vec::new();

@@ -673,7 +673,8 @@ impl Poly {
         if c.is_zero() {
             return Some(Poly::zero());
         }
-        let terms = self.terms.iter().map(|(tm, tc)| Some((tm.checked_mul(m)?, tc * c))).collect::<Option<_>>()?;
+        let terms =
+            self.terms.iter().map(|(tm, tc)| Some((tm.checked_mul(m)?, tc * c))).collect::<Option<_>>()?;
         Some(Poly::from_canonical(terms))
     }
 
