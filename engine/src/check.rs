@@ -514,8 +514,9 @@ impl Checker {
         let nonzero: Vec<&Poly> = hyps.iter().flat_map(|h| h.divisors.iter()).chain(divisors).collect();
         let nvars = self.nvars;
         let mut found = None;
-        let point = sample::find_point(&generators, nvars, 48, &mut |p| {
-            if nonzero.iter().any(|d| d.eval(p).is_zero()) {
+        let mut accept = |p: &[Rational]| {
+            if nonzero.iter().any(|d| d.eval(p).is_zero()) || generators.iter().any(|g| !g.eval(p).is_zero())
+            {
                 return false;
             }
             for (i, r) in residuals.iter().enumerate() {
@@ -531,7 +532,21 @@ impl Checker {
                 }
             }
             false
-        });
+        };
+        let mut point = sample::find_point(&generators, nvars, 48, &mut accept);
+        if point.is_none() && !basis.derived.is_empty() {
+            // The real argument pinned some variables (q1 = q2 = q3 = 0 on the unit sphere with
+            // q0 = 1): sample on the closed basis, whose shapes are simpler. It may mention
+            // Rabinowitsch variables, which the sampler then solves for as well.
+            let polys = basis.basis.polys();
+            let width =
+                polys.iter().filter_map(Poly::max_var).map(|v| usize::from(v.0) + 1).max().unwrap_or(0);
+            point =
+                sample::find_point(polys, width.max(nvars), 48, &mut |p| accept(&p[..nvars])).map(|mut p| {
+                    p.truncate(nvars);
+                    p
+                });
+        }
         let (Some(point), Some((i, a, b))) = (point, found) else {
             let first = reduced.iter().position(|r| !r.is_zero()).unwrap_or(0);
             let certificate = match self.in_radical(basis.basis.polys(), &reduced[first]) {

@@ -26,6 +26,9 @@ pub struct Limits {
     /// Readings of one claim with unbracketed `×` chains (each chain of n operands has
     /// Catalan(n−1) groupings).
     pub max_readings: usize,
+    /// Symbols declared in one file (each is a polynomial variable; exponent vectors are dense,
+    /// so memory grows with this).
+    pub max_symbols: usize,
     /// Operations of one generated kernel (the macro refuses to emit a function larger than
     /// this: a valid derivation can still expand into more code than anyone wants compiled).
     pub max_kernel_ops: usize,
@@ -44,6 +47,7 @@ impl Default for Limits {
             max_hypotheses: 16,
             max_readings: 64,
             max_kernel_ops: 4_096,
+            max_symbols: 1_024,
         }
     }
 }
@@ -61,6 +65,7 @@ impl Limits {
         ("max_hypotheses", "hypotheses in force for one claim"),
         ("max_readings", "readings of a claim with unbracketed × chains"),
         ("max_kernel_ops", "operations of one generated kernel"),
+        ("max_symbols", "symbols declared in one file (at most 32768)"),
     ];
 
     /// Sets a limit by name; `Err` says which names exist or why the value is refused.
@@ -88,6 +93,14 @@ impl Limits {
             }
             "max_readings" => self.max_readings = usize::try_from(value).map_err(|_| too_big())?,
             "max_kernel_ops" => self.max_kernel_ops = usize::try_from(value).map_err(|_| too_big())?,
+            "max_symbols" => {
+                // Variables are 16-bit indices, and the checker needs room for one variable per
+                // divisor of the hypotheses after the symbols.
+                if value > 32_768 {
+                    return Err(format!("limit `max_symbols` is at most 32768, not {value}"));
+                }
+                self.max_symbols = value as usize
+            }
             _ => {
                 let names: Vec<&str> = Self::NAMES.iter().map(|(n, _)| *n).collect();
                 return Err(format!("unknown limit `{name}`; the limits are {}", names.join(", ")));

@@ -100,6 +100,8 @@ pub struct ChainReport {
 /// What was found against the printed form of an erratum.
 pub struct ErratumReport {
     pub printed: String,
+    /// The reading in force, as written (without its label).
+    pub reading: String,
     pub printed_span: Span,
     pub reason: String,
     /// Why the printed form cannot be taken as written: syntax, name and type errors, ambiguous
@@ -156,9 +158,11 @@ impl Replay {
     }
 
     /// Every claim holds (possibly under hypotheses) and the file has no errors.
+    ///
+    /// A file that states no claim verifies nothing, so it is not *verified* either.
     pub fn verified(&self) -> bool {
         let s = self.summary();
-        s.errors == 0 && s.fails == 0 && s.undecided == 0
+        s.claims > 0 && s.errors == 0 && s.fails == 0 && s.undecided == 0
     }
 
     pub fn item(&self, label: &str) -> Option<&Item> {
@@ -361,6 +365,7 @@ impl<'s> Replayer<'s> {
     /// All `symbols` statements, in file order, become variables.
     fn declare_symbols(&mut self, file: &ast::File) {
         let mut first: HashMap<String, Span> = HashMap::new();
+        let mut over = false;
         for stmt in all_stmts(file) {
             let ast::StmtKind::Symbols(ids) = &stmt.kind else { continue };
             for id in ids {
@@ -376,6 +381,26 @@ impl<'s> Replayer<'s> {
                     continue;
                 }
                 first.insert(id.name.clone(), id.span);
+                if self.env.vars.len() >= self.limits.max_symbols.min(32_768) {
+                    if !over {
+                        over = true;
+                        self.diags.push(
+                            Diagnostic::error(
+                                "limit",
+                                id.span,
+                                format!(
+                                    "more than {} symbols are declared, the limit `max_symbols`",
+                                    self.limits.max_symbols
+                                ),
+                            )
+                            .with_label("one symbol too many")
+                            .with_note(Limits::how_to_raise("max_symbols")),
+                        );
+                    }
+                    // Uses of the names past the limit are not reported again.
+                    self.env.names.insert(id.name.clone(), Binding::Poisoned);
+                    continue;
+                }
                 let var = Var(self.env.vars.len() as u16);
                 self.env.vars.push(id.name.clone());
                 let node = self.prog.add(Op::Sym(var), Shape::Scalar, id.span);
@@ -1173,20 +1198,32 @@ impl<'s> Replayer<'s> {
         } else {
             let before = self.diags.len();
             let mut sink = Vec::new();
+            // A printed hypothesis or `let … such that` states no claim: it is lowered and
+            // type-checked, never checked as if it were a claim.
+            let states_claims = matches!(
+                e.printed.as_ref().map(|stmt| &stmt.kind),
+                Some(ast::StmtKind::Claim(_) | ast::StmtKind::Let { .. })
+            );
+            let checking = self.checking;
+            self.checking = checking && states_claims;
             let links = self.links(&chain, &mut sink, false);
+            self.checking = checking;
             debug_assert_eq!(self.diags.len(), before);
             let mut seen: Vec<Diagnostic> = Vec::new();
             for d in sink {
                 // Ambiguity warnings become ambiguity evidence below, with their readings; an
-                // expression shared by two links reports its error once.
-                if (d.code != "ambiguous" || d.is_error()) && !seen.contains(&d) {
+                // expression shared by two links reports its error once. A limit says nothing
+                // about what was printed: it is not evidence.
+                if d.code != "limit" && (d.code != "ambiguous" || d.is_error()) && !seen.contains(&d) {
                     seen.push(d.clone());
                     evidence.push(Evidence::Diagnostic(d));
                 }
             }
             for (n, link) in links.iter().enumerate() {
                 evidence.extend(link.chains.iter().cloned().map(Evidence::Ambiguous));
-                if !link.verdict.holds() {
+                // Only a refutation is evidence; undecided is not (nor a limit, nor a claim the
+                // replay did not check).
+                if matches!(link.verdict, Verdict::Fails(_)) {
                     evidence.push(Evidence::Fails { link: n, verdict: link.verdict.clone() });
                 }
             }
@@ -1212,13 +1249,25 @@ impl<'s> Replayer<'s> {
                 .with_note("an erratum must be found by checking; remove it or correct the transcription"),
             );
         }
+        let reading = squash_ws(self.text(e.reading.span));
+        let reading = match &e.reading.label {
+            Some(l) => reading
+                .strip_prefix(&format!("({})", l.text))
+                .map_or(reading.clone(), |r| r.trim().to_string()),
+            None => reading,
+        };
         ErratumReport {
             printed: e.printed_text.clone(),
+            reading,
             printed_span: e.printed_span,
             reason: e.reason.clone(),
             evidence,
         }
     }
+}
+
+fn squash_ws(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// The text of a reading: the link with each chain's chosen grouping bracketed.

@@ -95,7 +95,10 @@ fn try_point(generators: &[Poly], nvars: usize, attempt: usize, rng: &mut Rng) -
                     continue;
                 }
             }
-            if let Some(point) = sphere(h, &vars, attempt, rng) {
+            // `1 = Σ vᵢ²` is written either way round: try both signs.
+            if let Some(point) =
+                sphere(h, &vars, attempt, rng).or_else(|| sphere(&h.neg(), &vars, attempt, rng))
+            {
                 for (v, x) in vars.iter().zip(point) {
                     value[v.0 as usize] = Some(x);
                 }
@@ -202,6 +205,15 @@ mod tests {
         let g = var(0).sub(&var(1));
         let p = find_point(std::slice::from_ref(&g), 2, 20, &mut |p| !p[0].is_zero()).expect("a point");
         assert!(!p[0].is_zero() && p[0] == p[1]);
+    }
+
+    #[test]
+    fn a_sphere_written_the_other_way_round_is_sampled_too() {
+        // 1 − Σ qᵢ² = 0, as `assume 1 = q0² + q1² + q2² + q3²` gives it.
+        let one = Poly::one();
+        let sphere = one.sub(&(0..4).fold(Poly::zero(), |acc, i| acc.add(&var(i).mul(&var(i)))));
+        let p = find_point(std::slice::from_ref(&sphere), 4, 10, &mut |_| true).expect("a point");
+        assert!(sphere.eval(&p).is_zero());
     }
 
     #[test]

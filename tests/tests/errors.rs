@@ -83,6 +83,21 @@ fn every_limit_has_a_clear_error() {
     }
     src.push_str(&format!("(X.1) {chain} = v0\n"));
     check_limit(&src, &d, "max_readings");
+    // Symbols past the limit are refused, never aliased to earlier ones (`s0 = s65536` held when
+    // indices wrapped at 2^16).
+    let names: Vec<String> = (0..=1024).map(|i| format!("s{i}")).collect();
+    let src = format!("symbols {}\n(X.1) s0 = s1024\n", names.join(" "));
+    check_limit(&src, &d, "max_symbols");
+    let r = replay("t.versor", &src, &d);
+    assert!(!r.verified() && r.item("X.1").is_none_or(|i| i.links.iter().all(|l| !l.verdict.holds())));
+    let mut wide = Limits::default();
+    assert!(wide.set("max_symbols", 40_000).is_err(), "an upper bound");
+    wide.set("max_symbols", 2_000).unwrap();
+    let r = replay("t.versor", &src, &wide);
+    assert!(
+        matches!(r.item("X.1").unwrap().links[0].verdict, Verdict::Fails(_)),
+        "s0 and s1024 are two symbols"
+    );
 }
 
 #[test]

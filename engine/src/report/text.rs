@@ -64,7 +64,7 @@ pub fn render(r: &Replay, diagnostics: bool) -> String {
         {
             "error".to_string()
         } else {
-            status
+            format!("{status}{}", qualifiers(item))
         };
         let mark = if item.erratum.is_some() { "erratum" } else { "" };
         let text = match &item.erratum {
@@ -127,6 +127,28 @@ pub fn render(r: &Replay, diagnostics: bool) -> String {
     out
 }
 
+/// What a verdict of an item is conditional on, for its line: " over ℝ" when a real argument
+/// was needed, and " where d ≠ 0, …" for the divisors its claims rely on.
+pub fn qualifiers(item: &crate::replay::Item) -> String {
+    let mut out = String::new();
+    if item.links.iter().any(|l| l.over_reals && l.verdict.holds()) {
+        out.push_str(" over ℝ");
+    }
+    let mut conds: Vec<&str> = Vec::new();
+    for l in &item.links {
+        for c in &l.side_conditions {
+            if !conds.contains(&c.as_str()) {
+                conds.push(c);
+            }
+        }
+    }
+    if !conds.is_empty() && item.links.iter().all(|l| l.verdict.holds()) {
+        out.push_str(" where ");
+        out.push_str(&conds.join(", "));
+    }
+    out
+}
+
 /// `42 claims: 27 hold, 15 hold under hypotheses, 0 fail, 0 undecided; 13 errata; 0 errors, 9 warnings`
 pub fn summary_line(r: &Replay) -> String {
     let s = r.summary();
@@ -141,7 +163,13 @@ pub fn summary_line(r: &Replay) -> String {
         plural(s.errata, "erratum", "errata"),
         plural(s.errors, "error", "errors"),
         plural(s.warnings, "warning", "warnings"),
-        if r.verified() { "verified" } else { "NOT verified" }
+        if r.verified() {
+            "verified"
+        } else if s.claims == 0 && s.errors == 0 {
+            "NOT verified: the file states no claim"
+        } else {
+            "NOT verified"
+        }
     )
 }
 
@@ -171,7 +199,10 @@ pub fn evidence_line(r: &Replay, ev: &Evidence) -> String {
 
 /// The reading of an erratum item, from its links' text.
 pub fn reading_text(r: &Replay, item: &crate::replay::Item) -> Option<String> {
-    let first = item.links.first()?;
+    let Some(first) = item.links.first() else {
+        // A hypothesis or a definition: the reading in force is the statement as written.
+        return item.erratum.as_ref().map(|e| e.reading.clone()).filter(|t| !t.is_empty());
+    };
     let mut s = match &item.kind {
         ItemKind::Definition(names) => format!("let {} = ", names.join(", ")),
         _ => String::new(),
