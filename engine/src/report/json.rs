@@ -45,6 +45,7 @@ pub fn report(r: &Replay) -> Json {
                         "line": l.lhs_span.line_col(&r.source).0,
                         "verdict": verdict(r, &l.verdict),
                         "side_conditions": l.side_conditions,
+                        "over_reals": l.over_reals,
                         "chains": l.chains.iter().map(|c| json!({
                             "text": c.text, "groupings": c.groupings, "agree": c.agree
                         })).collect::<Vec<_>>(),
@@ -65,6 +66,7 @@ pub fn report(r: &Replay) -> Json {
                 "links": links,
                 "erratum": item.erratum.as_ref().map(|e| json!({
                     "printed": e.printed,
+                    "reading": e.reading,
                     "reason": e.reason,
                     "confirmed": e.confirmed(),
                     "evidence": e.evidence.iter().map(|ev| evidence(r, ev)).collect::<Vec<_>>(),
