@@ -268,7 +268,8 @@ fn powers_and_transposes() {
     check("q⁻¹ = q^-1 = q^−1 = q^(−1) = q^(-1)", &format!("(claim {})", ["(pow q -1)"; 5].join(" ")));
     check("q²³ = q^23", "(claim (pow q 23) (pow q 23))");
     check("Rᵀ = R^T", "(claim (T R) (T R))");
-    check("x^2^3 = x²³", "(claim (pow (pow x 2) 3) (pow x 23))");
+    // Superscript digits in one run are one exponent.
+    check("x²³ = x^23", "(claim (pow x 23) (pow x 23))");
     check("q0² = x'² = |q|²", "(claim (pow q0 2) (pow x' 2) (pow (abs q) 2))");
     check("(a b)ᵀ = [a b]^T", "(claim (T (paren (juxt a b))) (T (mat (a b))))");
 }
@@ -293,8 +294,8 @@ fn builtin_calls() {
     // Only builtin names, and only with the `(` right after the name.
     check("q0(q) = conj (q)", "(claim (juxt q0 (paren q)) (juxt conj (paren q)))");
     check("2conj(q) = -dot(a, b)", "(claim (juxt 2 (call conj q)) (neg (call dot a b)))");
-    // In operator position `dot` and `cross` are infix, even before a `(`.
-    check("a dot(b) = a cross(b)", "(claim (dot a (paren b)) (cross a (paren b)))");
+    // With a space after them `dot` and `cross` are infix; with the `(` attached, calls.
+    check("a dot (b) = a cross (b)", "(claim (dot a (paren b)) (cross a (paren b)))");
 }
 
 // ---- brackets ----------------------------------------------------------------------------------
@@ -672,6 +673,267 @@ fn rendered_diagnostics() {
     assert!(out.contains("test.vsr:1:5"), "{out}");
 }
 
+// ---- what is checked is what is printed ---------------------------------------------------------
+
+/// Insists on a warning with `code` whose message contains `message` at `line:col`, and that the
+/// file still parses to `tree`.
+#[track_caller]
+fn check_warning(src: &str, code: &str, message: &str, expected_at: &str, tree: &str) -> Diagnostic {
+    let (file, diags) = parse(src, &Limits::default());
+    let found = diags.iter().find(|d| d.code == code && d.message.contains(message));
+    let Some(d) = found else {
+        panic!("no {code} warning containing {message:?} for {src:?}; got:\n{}", show(src, &diags));
+    };
+    assert!(!d.is_error(), "{}", show(src, &diags));
+    assert!(diags.iter().all(|d| !d.is_error()), "{}", show(src, &diags));
+    assert_eq!(at(src, d), expected_at, "position of {:?} in {src:?}", d.message);
+    assert_eq!(sx_file(&file), tree, "input: {src:?}");
+    d.clone()
+}
+
+#[test]
+fn stacked_powers_need_brackets() {
+    // Mathematics reads 2^3^2 as 2^(3^2) = 512; left to right it was 64. Neither is guessed.
+    for (src, col) in [
+        ("a = 2^3^2", "1:8"),
+        ("a = x²^3", "1:7"),
+        ("a = x^2²", "1:8"),
+        ("a = x² ³", "1:8"),
+        ("a = x^(2)^(3)", "1:10"),
+        ("a = x^-1^2", "1:9"),
+        ("a = x⁻¹²^2", "1:9"),
+        ("a = x²ᵀ³", "1:8"),
+        ("a = q̄²^2", "1:8"),
+    ] {
+        let (f, _) = parse(src, &Limits::default());
+        assert!(f.stmts.is_empty(), "{src}: {}", sx_file(&f));
+        check_err(src, "stacked powers need brackets", col);
+    }
+    let d = check_err("(C.1) 2^3^2 = 64", "stacked powers need brackets", "1:10");
+    assert_eq!(d.secondary.len(), 1, "the first exponent is pointed at");
+    assert!(
+        d.notes[0].contains("`(x^3)^2`") && d.notes[0].contains("x^6") && d.notes[0].contains("`x^9`"),
+        "{:?}",
+        d.notes
+    );
+    // Brackets say it, and one power with postfixes around it is fine.
+    check("a = (2^3)^2 = 2^(9)", "(claim a (pow (paren (pow 2 3)) 2) (pow 2 9))");
+    check(
+        "a = (x²)³ = x²ᵀ = R^T^2 = q̄⁻¹",
+        "(claim a (pow (paren (pow x 2)) 3) (T (pow x 2)) (pow (T R) 2) (pow (bar q) -1))",
+    );
+}
+
+#[test]
+fn a_line_starting_with_an_operator_continues_the_statement() {
+    // `+ 1` on the next line was dropped, and the shortened claim held.
+    check("(C.1) a^2 = a^2\n      + 1", "[C.1] (claim (pow a 2) (add (pow a 2) 1))");
+    for op in ["+", "-", "−", "*", "∘", "•", "·", ".", "×", "/", "dot", "cross"] {
+        let src = format!("(C.1) a = b\n  {op} c\n(C.2) d = e");
+        let (f, diags) = parse(&src, &Limits::default());
+        assert!(diags.is_empty(), "{op}: {}", show(&src, &diags));
+        assert_eq!(f.stmts.len(), 2, "{op}: {}", sx_file(&f));
+        let StmtKind::Claim(chain) = &f.stmts[0].kind else { panic!() };
+        assert_eq!(text(&src, chain[1].span).split_whitespace().collect::<Vec<_>>(), ["b", op, "c"], "{op}");
+    }
+    check("a = b\n  − c\n  = d", "(claim a (sub b c) d)");
+    check("let p = q\n  ∘ r", "(let p (compose q r))");
+    check("assume a = b\n  + c", "(assume a (add b c))");
+    check(
+        "printed a = b\nreading a = b\n  + c\nerratum \"c\"",
+        "(erratum (printed (claim a b)) (reading (claim a (add b c))) \"c\")",
+    );
+    // A call of `dot`/`cross` at the start of a line begins a new claim.
+    check("a = b\ncross(u, v) = w", "(claim a b)\n(claim (call cross u v) w)");
+    // A leading sign on a line that is a claim of its own: continuation or new claim? An error.
+    let d = check_err(
+        "(C.1) a = b\n- c = d",
+        "continues the statement above, but it also reads as a claim",
+        "2:1",
+    );
+    assert_eq!(d.secondary.len(), 1);
+    check_err("a = b\n+ c = d", "but it also reads as a claim of its own", "2:1");
+    // …unless the line above ends in an operator, or the `=` is inside brackets.
+    check("a = b +\n- c", "(claim a (add b (neg c)))");
+}
+
+#[test]
+fn duplicate_labels_are_errors() {
+    let src = "(A.5) a = a\n(A.6) b = b\n(A.5) c = d";
+    let d = check_err(src, "the label `(A.5)` is used twice", "3:1");
+    assert_eq!(d.secondary.len(), 1);
+    assert_eq!(at(src, &Diagnostic { span: d.secondary[0].0, ..d.clone() }), "1:1");
+    // The second statement is left out, the first kept.
+    let (f, _) = parse(src, &Limits::default());
+    assert_eq!(sx_file(&f), "[A.5] (claim a a)\n[A.6] (claim b b)");
+    // Erratum blocks carry their label.
+    let src = "(A.1) a = b\n(A.1) printed x = y\nreading x = x\nerratum \"typo\"";
+    check_err(src, "the label `(A.1)` is used twice", "2:1");
+    let src = "(A.1) printed x = y\nreading x = x\nerratum \"typo\"\n(A.1) let z = x";
+    check_err(src, "the label `(A.1)` is used twice", "4:1");
+    // A first statement that did not parse still holds its label.
+    check_err("(A.1) a = +\n(A.1) a = a", "the label `(A.1)` is used twice", "2:1");
+    check(
+        "(A.1) a = a\n(A.1x) a = a\n(B.1) a = a",
+        "[A.1] (claim a a)\n[A.1x] (claim a a)\n[B.1] (claim a a)",
+    );
+}
+
+#[test]
+fn look_alike_letters_are_warned_about() {
+    let d = check_warning(
+        "symbols cos\n(C.1) cоs = cos",
+        "confusable",
+        "U+043E CYRILLIC SMALL LETTER O (`о`), which looks like Latin `o`",
+        "2:7",
+        "(symbols cos)\n[C.1] (claim cоs cos)",
+    );
+    assert!(d.message.contains("`cоs` and `cos` are different names"), "{}", d.message);
+    // Each Cyrillic look-alike, among Latin letters or alone, and Greek omicron.
+    for c in ['а', 'е', 'р', 'с', 'у', 'х', 'і', 'ј', 'ѕ', 'о'] {
+        for name in [format!("q{c}"), c.to_string()] {
+            let src = format!("a = {name}");
+            let (_, diags) = parse(&src, &Limits::default());
+            assert_eq!(diags.len(), 1, "{name}: {}", show(&src, &diags));
+            assert_eq!(
+                (diags[0].code, diags[0].severity),
+                ("confusable", versor_engine::diag::Severity::Warning)
+            );
+        }
+    }
+    check_warning("a = ο", "confusable", "GREEK SMALL LETTER OMICRON", "1:5", "(claim a ο)");
+    check_warning("a = ρx", "confusable", "GREEK SMALL LETTER RHO", "1:5", "(claim a ρx)");
+    check_warning("a = xʹ", "confusable", "MODIFIER LETTER PRIME", "1:5", "(claim a xʹ)");
+    check_warning("a = 𝑥", "confusable", "looks like Latin `x`", "1:5", "(claim a 𝑥)");
+    // Once per name, not at every use.
+    let (_, diags) = parse("a = хy + хy + хy", &Limits::default());
+    assert_eq!(diags.len(), 1);
+    // Greek letters as math symbols are fine, and so are bold vectors.
+    check(
+        "a = θ + ω + φ + α + ν + ρ + θx + 𝐪 + Δ",
+        "(claim a (add (add (add (add (add (add (add (add θ ω) φ) α) ν) ρ) θx) 𝐪) Δ))",
+    );
+    // Prose is not read.
+    check("> the Cyrillic о", "(prose \"the Cyrillic о\")");
+    // The skeleton maps look-alikes to Latin, for comparing declared names.
+    use versor_engine::syntax::skeleton;
+    assert_eq!(skeleton("cоs"), "cos");
+    assert_eq!(skeleton("хр"), "xp");
+    assert_eq!(skeleton("𝐪"), "𝐪");
+    assert_ne!(skeleton("q"), skeleton("𝐪"));
+}
+
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let src = "\u{feff}(A.1) a = b\nc = d";
+    check(src, "[A.1] (claim a b)\n(claim c d)");
+    let f = parse_ok(src);
+    assert_eq!(text(src, f.stmts[0].label.as_ref().unwrap().span), "(A.1)");
+    assert_eq!(f.stmts[0].label.as_ref().unwrap().span.start, 3, "spans are offsets into the original");
+    check("\u{feff}a = b", "(claim a b)");
+    // Positions do not count it as a column; the renderer does not show it.
+    let src = "\u{feff}a = +";
+    check_err(src, "expected an expression after `+`", "1:6");
+    let (_, diags) = parse(src, &Limits::default());
+    let out = show(src, &diags);
+    assert!(out.contains("test.vsr:1:6") && !out.contains('\u{feff}') && !out.contains("feff"), "{out}");
+    // Anywhere else it is an invisible character, an error.
+    check_err(
+        "a = b\u{feff}",
+        "invisible character U+FEFF ZERO WIDTH NO-BREAK SPACE (byte-order mark) is not allowed",
+        "1:6",
+    );
+}
+
+#[test]
+fn juxtaposition_before_a_keyword_call() {
+    // `2 cross(u, v)` read as 2 × (u, v), the cross product of 2 and a quaternion.
+    check("a = 2 cross(u, v)", "(claim a (juxt 2 (call cross u v)))");
+    check(
+        "a = 2cross(u, v) = -dot(u, v) x",
+        "(claim a (juxt 2 (call cross u v)) (neg (juxt (call dot u v) x)))",
+    );
+    check("a = x dot(u, v)", "(claim a (juxt x (call dot u v)))");
+    check("v = <2 cross(u, v) w>", "(claim v (vec 2 (call cross u v) w))");
+    check("v = <2cross(u, v) w>", "(claim v (vec (juxt 2 (call cross u v)) w))");
+    // With one argument it was surely meant as the operator: say so.
+    let d = check_err(
+        "a = u cross(v)",
+        "`cross(` right after an operand is a call of `cross` times that operand",
+        "1:7",
+    );
+    assert!(d.notes[0].contains("`a × (b)`"), "{:?}", d.notes);
+    check_err("a = u dot(v)", "this call has 1 argument", "1:7");
+}
+
+#[test]
+fn control_and_bidi_characters_are_errors() {
+    for (c, name, kind) in [
+        ('\u{0}', "U+0000 NULL", "control"),
+        ('\u{7}', "U+0007 BELL", "control"),
+        ('\u{1b}', "U+001B ESCAPE", "control"),
+        ('\u{b}', "U+000B LINE TABULATION", "control"),
+        ('\u{85}', "U+0085 NEXT LINE", "control"),
+        ('\u{9b}', "U+009B", "control"),
+        ('\u{202a}', "U+202A LEFT-TO-RIGHT EMBEDDING", "control"),
+        ('\u{202e}', "U+202E RIGHT-TO-LEFT OVERRIDE", "control"),
+        ('\u{2066}', "U+2066 LEFT-TO-RIGHT ISOLATE", "control"),
+        ('\u{2069}', "U+2069 POP DIRECTIONAL ISOLATE", "control"),
+        ('\u{200b}', "U+200B ZERO WIDTH SPACE", "invisible"),
+        ('\u{2062}', "U+2062 INVISIBLE TIMES", "invisible"),
+        ('\u{2028}', "U+2028 LINE SEPARATOR", "invisible"),
+    ] {
+        let msg = format!("{kind} character {name}");
+        // In a statement, a comment, a string, prose and a printed line: always located.
+        for (src, col) in [
+            (format!("a = b{c} + c"), "1:6"),
+            (format!("a = b # note {c} x"), "1:14"),
+            (format!("> prose {c}"), "1:9"),
+            (format!("(A.1) printed a {c}= b\nreading a = b\nerratum \"x\""), "1:17"),
+            (format!("printed a = b\nreading a = b\nerratum \"x{c}\""), "3:11"),
+        ] {
+            let (f, diags) = parse(&src, &Limits::default());
+            let d = check_err(&src, &msg, col);
+            assert!(d.message.ends_with("is not allowed"), "{}", d.message);
+            assert_eq!(d.code, "control");
+            assert!(f.stmts.is_empty(), "{src:?}: {}", sx_file(&f));
+            // The renderer never prints it raw.
+            let out = show(&src, &diags);
+            assert!(!out.contains(c), "{src:?}: raw in\n{out}");
+            assert!(out.contains(&format!("\\u{{{:x}}}", c as u32)), "{out}");
+        }
+    }
+    // A run of them is one error; tab, line feed and CR LF are fine; a lone CR is not.
+    let (_, diags) = parse("a = b\u{202e}\u{202e}\u{202e}", &Limits::default());
+    assert_eq!(diags.len(), 1);
+    assert!(diags[0].message.contains("nor are the 2 characters after it"), "{}", diags[0].message);
+    check("a\t= b\r\nc = d", "(claim a b)\n(claim c d)");
+    check_err("a = b\rc = d", "U+000D CARRIAGE RETURN (not followed by a line feed)", "1:6");
+}
+
+#[test]
+fn the_renderer_escapes_what_it_prints() {
+    use versor_engine::Span;
+    // Even a diagnostic made elsewhere, on a line with raw controls, in its message and labels.
+    let src = "x = 1\n(A.1) a\u{202e} = b\u{0}c\u{1b}[31m\n";
+    let b = src.find("b\u{0}").unwrap();
+    let d = Diagnostic::error("name", Span::new(b, b + 1), "unknown name `b\u{202e}`")
+        .with_label("here\u{7}")
+        .with_secondary(Span::new(6, 11), "label")
+        .with_note("note\u{2066}");
+    let out = versor_engine::diag::render("f\u{202e}.versor", src, &[d]);
+    for c in ['\u{202e}', '\u{0}', '\u{1b}', '\u{7}', '\u{2066}'] {
+        assert!(!out.contains(c), "raw U+{:04X} in\n{out}", c as u32);
+    }
+    assert!(out.contains("a\\u{202e} = b\\u{0}c\\u{1b}[31m"), "{out}");
+    assert!(out.contains("f\\u{202e}.versor:2:"), "{out}");
+    // The caret is still under `b` (moved by the escape before it).
+    let line = out.lines().find(|l| l.contains("a\\u{202e} = b")).unwrap();
+    let caret = out.lines().find(|l| l.contains('^')).unwrap();
+    assert_eq!(caret.find('^'), line.find(" b").map(|i| i + 1), "{out}");
+    assert_eq!(versor_engine::diag::escape_text("a\r\nb\rc"), "a\r\nb\\u{d}c");
+}
+
 // ---- limits ------------------------------------------------------------------------------------
 
 #[test]
@@ -688,7 +950,7 @@ fn deep_nesting_is_a_limit_not_a_crash() {
     check_limit(&format!("a = {}b", "|".repeat(n)), &limits, "max_nesting");
     check_limit(&format!("a = {}b", "-[".repeat(n)), &limits, "max_nesting");
     check_limit(&format!("let {} = b", "(".repeat(n)), &limits, "max_nesting");
-    check_limit(&format!("a = b{}", "^2".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = b{}", "^T".repeat(n)), &limits, "max_nesting");
     check_limit(&format!("a = b{}", "\u{305}".repeat(n)), &limits, "max_nesting");
     check_limit(&format!("a = b{}", "ᵀ".repeat(n)), &limits, "max_nesting");
     // Long flat chains build deep trees too.

@@ -9,6 +9,7 @@
 //! that is too long becomes a [`Tok::Error`] token carrying its diagnostic, so the parser can
 //! drop just the statement it is in (or, on a `printed` or prose line, discard it unseen).
 
+use super::chars;
 use crate::diag::{Diagnostic, Span};
 use crate::limits::Limits;
 
@@ -256,9 +257,12 @@ struct Lexer<'a> {
 /// text of a `printed` line, lexed on its own, still gets file positions). `labels`: recognise
 /// `(A.38)` at line starts (off for the text of a `printed` line, which is a statement body).
 pub(crate) fn lex(src: &str, range: std::ops::Range<usize>, limits: &Limits, labels: bool) -> Vec<Token> {
+    // A byte-order mark at the very start of the file is not text (spans stay offsets into
+    // `src`, so they simply start after it).
+    let bom = range.start == 0 && src[..range.end].starts_with('\u{feff}');
     let mut lx = Lexer {
         src,
-        pos: range.start,
+        pos: range.start + if bom { '\u{feff}'.len_utf8() } else { 0 },
         end: range.end,
         limits,
         labels,
@@ -329,15 +333,17 @@ impl<'a> Lexer<'a> {
                 self.line_has_content = false;
                 continue;
             }
+            if self.forbidden_at(self.pos) {
+                self.forbidden_run(start);
+                continue;
+            }
             if c.is_whitespace() {
                 self.pos += c.len_utf8();
                 self.space = true;
                 continue;
             }
             if c == '#' {
-                self.pos += self.rest().find('\n').unwrap_or(self.end - self.pos);
-                self.space = true;
-                self.line_has_content = true;
+                self.comment();
                 continue;
             }
             let label = (c == '(' && self.line_start && self.labels).then(|| self.label()).flatten();
@@ -373,6 +379,9 @@ impl<'a> Lexer<'a> {
             }
             // One error for a run of stray characters, not one per character.
             while let Some(d) = self.peek().filter(|&d| is_stray(d)) {
+                if self.forbidden_at(self.pos) {
+                    break;
+                }
                 self.pos += d.len_utf8();
             }
             let span = Span::new(start, self.pos);
@@ -385,6 +394,55 @@ impl<'a> Lexer<'a> {
             }
             self.error(start, d);
         }
+    }
+
+    /// Is the character at `pos` one that may not appear in a derivation at all (a control,
+    /// bidi or invisible character, or a carriage return not followed by a line feed)?
+    fn forbidden_at(&self, pos: usize) -> bool {
+        match self.src.as_bytes().get(pos) {
+            None => false,
+            Some(b'\r') => self.src.as_bytes().get(pos + 1) != Some(&b'\n'),
+            Some(&b) if b.is_ascii() => b != b'\t' && b != b'\n' && b.is_ascii_control(),
+            _ => self.peek_at(pos).is_some_and(chars::forbidden),
+        }
+    }
+
+    /// One error for a run of forbidden characters starting at `start`, naming the first.
+    fn forbidden_run(&mut self, start: usize) {
+        let first = self.peek_at(start).unwrap_or('\0');
+        let mut n = 0;
+        while self.pos < self.end && self.forbidden_at(self.pos) {
+            self.pos += self.peek_at(self.pos).map_or(1, char::len_utf8);
+            n += 1;
+        }
+        let mut msg = chars::forbidden_message(first);
+        if n > 1 {
+            msg.push_str(&format!(" (nor are the {} characters after it)", n - 1));
+        }
+        let d = Diagnostic::error("control", Span::new(start, self.pos), msg)
+            .with_label("invisible or control character")
+            .with_note("such characters can make text display differently from what is read; delete them");
+        self.error(start, d);
+        // Not whitespace: the statement it is in (or the line it is on) is not read past it.
+    }
+
+    /// `# …` to the end of the line; a forbidden character in it is still an error (a bidi
+    /// override in a comment can reorder how the code before it is displayed).
+    fn comment(&mut self) {
+        let stop = self.pos + self.rest().find('\n').unwrap_or(self.end - self.pos);
+        while self.pos < stop {
+            if self.forbidden_at(self.pos) {
+                let at = self.pos;
+                let end = self.end;
+                self.end = stop;
+                self.forbidden_run(at);
+                self.end = end;
+            } else {
+                self.pos += self.peek_at(self.pos).map_or(1, char::len_utf8);
+            }
+        }
+        self.space = true;
+        self.line_has_content = true;
     }
 
     /// `(LETTER [A-Za-z0-9]* . DIGITS [A-Za-z0-9']*)` followed by whitespace, a comment or the end.
@@ -535,7 +593,14 @@ impl<'a> Lexer<'a> {
         self.pos += 1;
         let mut value = String::new();
         let mut bad_escape: Option<Span> = None;
+        let mut control: Option<(Span, char)> = None;
         loop {
+            if control.is_none() && self.forbidden_at(self.pos) {
+                let c = self.peek_at(self.pos).unwrap_or('\0');
+                if c != '\n' {
+                    control = Some((Span::new(self.pos, self.pos + c.len_utf8()), c));
+                }
+            }
             match self.peek() {
                 None | Some('\n') => {
                     let span = Span::new(start, self.pos);
@@ -567,6 +632,11 @@ impl<'a> Lexer<'a> {
                     self.pos += c.len_utf8();
                 }
             }
+        }
+        if let Some((span, c)) = control {
+            let d = Diagnostic::error("control", span, chars::forbidden_message(c))
+                .with_label("invisible or control character in a string");
+            return self.error(start, d);
         }
         match bad_escape {
             Some(span) => {

@@ -1,8 +1,10 @@
 //! Text → syntax tree: the lexer and the parser of the derivation language.
 
 pub mod ast;
+mod chars;
 mod lexer;
 mod parser;
 
+pub use chars::skeleton;
 pub(crate) use parser::SPACE_NOTE;
 pub use parser::parse;

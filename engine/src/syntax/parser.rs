@@ -35,9 +35,62 @@ pub fn parse(source: &str, limits: &Limits) -> (File, Vec<Diagnostic>) {
     while i < segs.len() {
         i = fp.segment(i);
     }
+    let mut stmts = fp.stmts;
     let mut diags = fp.diags;
+    duplicate_labels(&toks, &segs, &mut stmts, &mut diags);
+    confusable_names(&toks, &segs, &mut diags);
     diags.sort_by_key(|d| (d.span.start, d.span.end));
-    (File { stmts: fp.stmts }, diags)
+    (File { stmts }, diags)
+}
+
+/// A warning at the first use of each name that holds a letter looking like a Latin letter of
+/// another script (`cоs` with a Cyrillic `о`): such names are silently different symbols.
+/// Prose is not read, so it is not looked at.
+fn confusable_names(toks: &[Token], segs: &[Segment], diags: &mut Vec<Diagnostic>) {
+    let mut seen = std::collections::HashSet::new();
+    for seg in segs.iter().filter(|s| s.kind != SegKind::Prose) {
+        for t in &toks[seg.start..seg.end] {
+            let Tok::Name(name) = &t.kind else { continue };
+            if name.is_ascii() || !seen.insert(name.as_str()) {
+                continue;
+            }
+            if let Some(msg) = super::chars::confusable(name) {
+                diags.push(
+                    Diagnostic::warning("confusable", t.span, msg)
+                        .with_label("look-alike letter")
+                        .with_note("retype the name with the letters it is meant to have"),
+                );
+            }
+        }
+    }
+}
+
+/// Every label names one statement: a second statement with the same label is an error, and is
+/// left out (the first is kept). The labels are taken from the segments, so a label reused after
+/// a statement that did not parse is caught too.
+fn duplicate_labels(toks: &[Token], segs: &[Segment], stmts: &mut Vec<Stmt>, diags: &mut Vec<Diagnostic>) {
+    let mut first: std::collections::HashMap<&str, Span> = std::collections::HashMap::new();
+    let mut dropped = std::collections::HashSet::new();
+    for seg in segs {
+        let Some(Token { kind: Tok::Label(text), span, .. }) = toks.get(seg.start) else { continue };
+        match first.get(text.as_str()) {
+            None => {
+                first.insert(text, *span);
+            }
+            Some(&at) => {
+                diags.push(
+                    syntax(*span, format!("the label `({text})` is used twice"))
+                        .with_label("used again here")
+                        .with_secondary(at, "first used here")
+                        .with_note("every label names one statement: reports, errata and kernels find claims by label"),
+                );
+                dropped.insert(*span);
+            }
+        }
+    }
+    if !dropped.is_empty() {
+        stmts.retain(|s| s.label.as_ref().is_none_or(|l| !dropped.contains(&l.span)));
+    }
 }
 
 /// Walks the statements of one file.
@@ -67,6 +120,12 @@ fn lex_errors(toks: &[Token]) -> impl Iterator<Item = Diagnostic> + '_ {
     })
 }
 
+/// The lexer's errors for control and invisible characters (code `control`), which are errors
+/// even on lines whose tokens are otherwise not read (prose, `printed`).
+fn control_errors(toks: &[Token]) -> impl Iterator<Item = Diagnostic> + '_ {
+    lex_errors(toks).filter(|d| d.code == "control")
+}
+
 /// From the first to the last real token.
 fn span_of(toks: &[Token]) -> Option<Span> {
     let first = toks.first()?;
@@ -92,6 +151,10 @@ fn parse_body(
     diags: &mut Vec<Diagnostic>,
 ) -> Option<StmtKind> {
     diags.extend(lex_errors(toks));
+    if let Some(d) = ambiguous_sign_line(src, toks) {
+        diags.push(d);
+        return None;
+    }
     let balanced = balance(toks, limits);
     diags.extend(balanced.diags);
     if balanced.too_deep {
@@ -101,6 +164,53 @@ fn parse_body(
     let kind = p.statement().ok();
     diags.extend(p.diags);
     kind
+}
+
+/// A line that continues the statement only because it starts with `+` or `−`, and that holds an
+/// `=` of its own, reads just as well as a new claim (`a = b` then `−c = d`): an error rather than
+/// a guess.
+fn ambiguous_sign_line(src: &str, toks: &[Token]) -> Option<Diagnostic> {
+    let mut depth = 0usize;
+    for k in 0..toks.len() {
+        let t = &toks[k];
+        if k > 0 && t.line_start && depth == 0 && matches!(t.kind, Tok::Plus | Tok::Minus) {
+            let prev = &toks[k - 1];
+            if !prev.continues_line() {
+                let mut local = 0usize;
+                for u in toks[k + 1..].iter().take_while(|u| !u.line_start) {
+                    match u.kind {
+                        Tok::Open(_) => local += 1,
+                        Tok::Close(_) => local = local.saturating_sub(1),
+                        Tok::Eq if local == 0 => {
+                            let sign = &src[t.span.range()];
+                            return Some(
+                                syntax(
+                                    t.span,
+                                    format!(
+                                        "this line starts with `{sign}`, so it continues the statement above, \
+                                         but it also reads as a claim of its own"
+                                    ),
+                                )
+                                .with_label("continues the line above?")
+                                .with_secondary(u.span, "a new claim?")
+                                .with_note(format!(
+                                    "to continue the statement, end the line above with `{sign}`; to start \
+                                     a new claim, give it a label or a bracket: `({sign}…) = …`"
+                                )),
+                            );
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+        match t.kind {
+            Tok::Open(_) => depth += 1,
+            Tok::Close(_) => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    None
 }
 
 impl<'a> FileParser<'a> {
@@ -125,6 +235,12 @@ impl<'a> FileParser<'a> {
 
     fn prose(&mut self, i: usize) {
         let toks = self.seg_toks(i);
+        // The words of prose are not tokens, but a control character is an error anywhere.
+        let before = self.diags.len();
+        self.diags.extend(control_errors(toks));
+        if self.diags.len() > before {
+            return;
+        }
         let (label, rest) = take_label(toks);
         let gt = rest[0].span;
         if let Some(label) = label {
@@ -210,6 +326,8 @@ impl<'a> FileParser<'a> {
         let printed_kw = rest[0].span;
         let block_start = toks[0].span;
         let before = self.diags.len();
+        // What parsing the printed form finds is evidence, but a control character is an error.
+        self.diags.extend(control_errors(toks));
 
         // The printed form: the raw rest of the line, up to a comment, trimmed.
         let (from, to) = self.segs[i].raw;

@@ -139,8 +139,23 @@ impl Parser<'_> {
         }
     }
 
+    /// `dot(` or `cross(` with the `(` right after the keyword: a call, wherever it stands, so
+    /// `2 cross(u, v)` is 2 · cross(u, v) (never the cross product of 2 and a tuple).
+    fn keyword_call_here(&self) -> bool {
+        matches!(self.peek_kind(), Some(Tok::Kw(Kw::Dot | Kw::Cross)))
+            && self.nth(1).is_some_and(|n| n.kind == Tok::Open(Bracket::Paren) && !n.space_before)
+    }
+
+    /// Can the current token begin an operand (see [`Parser::begins_operand`])?
+    fn operand_here(&self, ctx: Ctx) -> bool {
+        self.peek().is_some_and(|t| Self::begins_operand(t, ctx)) || self.keyword_call_here()
+    }
+
     /// The binary operator at the current token, if it continues the expression.
     fn binary_op(&self, ctx: Ctx) -> Option<BinOp> {
+        if self.keyword_call_here() {
+            return None;
+        }
         let op = match self.peek_kind()? {
             Tok::Plus => BinOp::Add,
             Tok::Minus => BinOp::Sub,
@@ -230,11 +245,15 @@ impl Parser<'_> {
         let mut e = self.postfix(ctx)?;
         // `2 q0 (…)`; in entry mode never across whitespace, which separates entries there.
         while let Some(t) = self.peek() {
-            if !Self::begins_operand(t, ctx) || (ctx.entry != Entry::No && t.space_before) {
+            if !self.operand_here(ctx) || (ctx.entry != Entry::No && t.space_before) {
                 break;
             }
             let at = t.span.start as usize;
+            let keyword_call = self.keyword_call_here();
             let rhs = self.postfix(ctx)?;
+            if keyword_call {
+                self.keyword_call_after_operand(&e, &rhs)?;
+            }
             e = self.binary(BinOp::Juxt, Span::new(at, at), e, rhs)?;
         }
         for &sign in minus.iter().rev() {
@@ -245,16 +264,30 @@ impl Parser<'_> {
         Ok(e)
     }
 
-    /// An atom and its postfixes: `q̄ᵀ`, `x^2^3`, `q⁻¹`.
+    /// An atom and its postfixes: `q̄ᵀ`, `q²`, `q⁻¹`. At most one power: `x^2^3`, `x²³`-with-a-gap
+    /// (`x² ³`), `x^2²` are errors, since mathematics reads a stack of powers from the top down
+    /// and the text does not say which is meant.
     fn postfix(&mut self, ctx: Ctx) -> PResult<Node> {
         let mut e = self.atom()?;
+        // The exponent of the power already applied to this atom, if any.
+        let mut powered: Option<(Span, i64)> = None;
         while !self.entry_ends_before(ctx, false) {
+            let is_power = match self.peek_kind() {
+                Some(Tok::Super(_)) => true,
+                Some(Tok::Caret) => !matches!(self.nth(1).map(|n| &n.kind), Some(Tok::Name(n)) if n == "T"),
+                _ => false,
+            };
+            if let (true, Some((first, first_exp))) = (is_power, powered) {
+                return Err(self.stacked_power(first, first_exp));
+            }
             let Some(t) = self.peek() else { break };
             let span = e.e.span.to(t.span);
             e = match t.kind {
                 Tok::Super(exp) => {
                     self.bump();
-                    self.pow(e, exp, span)?
+                    let node = self.pow(e, exp, span)?;
+                    powered = Some((self.toks[self.pos - 1].span, exp));
+                    node
                 }
                 Tok::Transpose => {
                     self.bump();
@@ -273,7 +306,11 @@ impl Parser<'_> {
                 }
                 Tok::Caret => {
                     self.bump();
-                    self.caret(e)?
+                    let node = self.caret(e)?;
+                    if let ExprKind::Pow { exp, exp_span, .. } = &node.e.kind {
+                        powered = Some((*exp_span, *exp));
+                    }
+                    node
                 }
                 _ => break,
             };
@@ -478,7 +515,7 @@ impl Parser<'_> {
                 }
                 _ if matrix && t.line_start => rows.push(std::mem::take(&mut row)),
                 Tok::Plus | Tok::Minus if t.space_before => {}
-                _ if t.space_before && Self::begins_operand(t, ctx) => {}
+                _ if t.space_before && self.operand_here(ctx) => {}
                 _ => return Err(self.bad_separator(b)),
             }
         }
@@ -508,6 +545,73 @@ impl Parser<'_> {
         let d = syntax(self.here(), format!("expected {what}, found {found}"))
             .with_label(format!("expected {what}"))
             .with_secondary(open, "to close this");
+        self.fail(d)
+    }
+
+    /// `a cross(b)`: a keyword call right after an operand is a product with the call; with
+    /// other than two arguments it was surely meant as the infix operator, so say so.
+    fn keyword_call_after_operand(&mut self, lhs: &Node, call: &Node) -> PResult<()> {
+        let ExprKind::Call { func, args } = &call.e.kind else { return Ok(()) };
+        if args.len() == 2 {
+            return Ok(());
+        }
+        let (name, symbol) = if func.name == "dot" { ("dot", "•") } else { ("cross", "×") };
+        let d = syntax(
+            func.span,
+            format!(
+                "`{name}(` right after an operand is a call of `{name}` times that operand, \
+                 and this call has {} argument{}",
+                args.len(),
+                if args.len() == 1 { "" } else { "s" }
+            ),
+        )
+        .with_label(format!("`{name}(…)` with the `(` attached is a call"))
+        .with_secondary(lhs.e.span, "multiplied by this")
+        .with_note(format!(
+            "for the product write `a {symbol} (b)` or `a {name} (b)` (with a space); for the call, \
+             `{name}(a, b)`"
+        ));
+        Err(self.fail(d))
+    }
+
+    /// A second exponent on a power (`2^3^2`, `x²^3`, `x^2²`): which is taken first is not written.
+    #[cold]
+    #[inline(never)]
+    fn stacked_power(&mut self, first: Span, first_exp: i64) -> Fail {
+        let second = self.here();
+        // The second exponent as written, when it is one (for the suggestion).
+        let second_exp = match self.peek_kind() {
+            Some(Tok::Super(n)) => Some(*n),
+            _ => {
+                let mut i = self.pos + 1;
+                let paren = self.toks.get(i).is_some_and(|t| t.kind == Tok::Open(Bracket::Paren));
+                i += usize::from(paren);
+                let negative = self.toks.get(i).is_some_and(|t| t.kind == Tok::Minus);
+                i += usize::from(negative);
+                match self.toks.get(i).map(|t| &t.kind) {
+                    Some(Tok::Num(d)) => d.parse::<i64>().ok().map(|n| if negative { -n } else { n }),
+                    _ => None,
+                }
+            }
+        };
+        let mut d =
+            syntax(second, "stacked powers need brackets: the text does not say which power is taken first")
+                .with_label("a second exponent")
+                .with_secondary(first, "first exponent");
+        d = match second_exp {
+            Some(b) => {
+                let product = first_exp.checked_mul(b).map_or("…".to_string(), |n| n.to_string());
+                let tower = u32::try_from(b)
+                    .ok()
+                    .and_then(|b| first_exp.checked_pow(b))
+                    .map_or("…".to_string(), |n| n.to_string());
+                d.with_note(format!(
+                    "write `(x^{first_exp})^{b}` for the power of a power (x^{product}), or the single exponent \
+                     `x^{tower}` for x^({first_exp}^{b}) as mathematics reads `x^{first_exp}^{b}`"
+                ))
+            }
+            None => d.with_note("write `(x^a)^b` for the power of a power, or a single integer exponent"),
+        };
         self.fail(d)
     }
 

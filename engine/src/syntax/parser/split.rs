@@ -134,7 +134,8 @@ fn scan_statement(toks: &[Token], start: usize) -> usize {
                 return k;
             }
             if open.depth() == 0 {
-                let continued = t.kind == Tok::Eq || toks[k - 1].continues_line();
+                let continued =
+                    t.kind == Tok::Eq || toks[k - 1].continues_line() || leads_continuation(toks, k);
                 // At depth 0 a `>` cannot close anything: it is prose.
                 if !continued || t.kind == Tok::Close(Bracket::Angle) {
                     return k;
@@ -147,6 +148,19 @@ fn scan_statement(toks: &[Token], start: usize) -> usize {
         k += 1;
     }
     k
+}
+
+/// Does the line starting at `toks[k]` begin with a binary operator, so that it continues the
+/// statement above (`+ 1` under `a² = a²` makes `a² = a² + 1`)? No statement can begin with
+/// one. `dot(`/`cross(` with the `(` attached are calls, which can begin a claim, so they do not.
+pub(super) fn leads_continuation(toks: &[Token], k: usize) -> bool {
+    match toks[k].kind {
+        Tok::Plus | Tok::Minus | Tok::Star | Tok::Compose | Tok::DotOp | Tok::CrossOp | Tok::Slash => true,
+        Tok::Kw(Kw::Dot | Kw::Cross) => {
+            !toks.get(k + 1).is_some_and(|n| n.kind == Tok::Open(Bracket::Paren) && !n.space_before)
+        }
+        _ => false,
+    }
 }
 
 /// From the soft line start `k` with the brackets `stack` open: do they all close before the

@@ -1,0 +1,243 @@
+//! Characters that are not what they look like: control and invisible characters (never allowed
+//! in a derivation, see [`forbidden`]) and letters of other scripts that look like Latin letters
+//! ([`lookalike`], [`skeleton`]), so that what is checked is what a reader sees.
+
+/// Control, bidirectional and invisible characters with their Unicode names, for messages. Every
+/// character here is refused by the lexer, wherever it stands (also in comments, strings, prose
+/// and `printed` lines), and escaped by the diagnostics renderer.
+const NAMED: &[(char, &str)] = &[
+    ('\u{0}', "NULL"),
+    ('\u{7}', "BELL"),
+    ('\u{8}', "BACKSPACE"),
+    ('\u{b}', "LINE TABULATION"),
+    ('\u{c}', "FORM FEED"),
+    ('\u{d}', "CARRIAGE RETURN (not followed by a line feed)"),
+    ('\u{1b}', "ESCAPE"),
+    ('\u{7f}', "DELETE"),
+    ('\u{85}', "NEXT LINE"),
+    ('\u{ad}', "SOFT HYPHEN"),
+    ('\u{61c}', "ARABIC LETTER MARK"),
+    ('\u{180e}', "MONGOLIAN VOWEL SEPARATOR"),
+    ('\u{200b}', "ZERO WIDTH SPACE"),
+    ('\u{200c}', "ZERO WIDTH NON-JOINER"),
+    ('\u{200d}', "ZERO WIDTH JOINER"),
+    ('\u{200e}', "LEFT-TO-RIGHT MARK"),
+    ('\u{200f}', "RIGHT-TO-LEFT MARK"),
+    ('\u{2028}', "LINE SEPARATOR"),
+    ('\u{2029}', "PARAGRAPH SEPARATOR"),
+    ('\u{202a}', "LEFT-TO-RIGHT EMBEDDING"),
+    ('\u{202b}', "RIGHT-TO-LEFT EMBEDDING"),
+    ('\u{202c}', "POP DIRECTIONAL FORMATTING"),
+    ('\u{202d}', "LEFT-TO-RIGHT OVERRIDE"),
+    ('\u{202e}', "RIGHT-TO-LEFT OVERRIDE"),
+    ('\u{2060}', "WORD JOINER"),
+    ('\u{2061}', "FUNCTION APPLICATION"),
+    ('\u{2062}', "INVISIBLE TIMES"),
+    ('\u{2063}', "INVISIBLE SEPARATOR"),
+    ('\u{2064}', "INVISIBLE PLUS"),
+    ('\u{2066}', "LEFT-TO-RIGHT ISOLATE"),
+    ('\u{2067}', "RIGHT-TO-LEFT ISOLATE"),
+    ('\u{2068}', "FIRST STRONG ISOLATE"),
+    ('\u{2069}', "POP DIRECTIONAL ISOLATE"),
+    ('\u{feff}', "ZERO WIDTH NO-BREAK SPACE (byte-order mark)"),
+];
+
+/// A control or invisible character that may not appear anywhere in a derivation (tab, line feed
+/// and a carriage return before a line feed are allowed; the caller checks the last). This is
+/// [`crate::diag::must_escape`]: the renderer escapes exactly what the lexer refuses.
+pub(crate) fn forbidden(c: char) -> bool {
+    c != '\t' && c != '\n' && crate::diag::must_escape(c)
+}
+
+/// The message for a refused character: "control character U+202E RIGHT-TO-LEFT OVERRIDE is not
+/// allowed".
+pub(crate) fn forbidden_message(c: char) -> String {
+    let kind = if c.is_control()
+        || (0x202A..=0x202E).contains(&(c as u32))
+        || (0x2066..=0x2069).contains(&(c as u32))
+    {
+        "control character"
+    } else {
+        "invisible character"
+    };
+    match NAMED.iter().find(|(k, _)| *k == c) {
+        Some((_, name)) => format!("{kind} U+{:04X} {name} is not allowed", c as u32),
+        None if c.is_control() => format!("{kind} U+{:04X} is not allowed", c as u32),
+        None => format!("{kind} U+{:04X} (a format character) is not allowed", c as u32),
+    }
+}
+
+/// Letters of other scripts (and other Latin letters) that look like a Latin letter or a prime:
+/// the character, what it looks like, and its Unicode name.
+const LOOKALIKES: &[(char, char, &str)] = &[
+    // Cyrillic
+    ('а', 'a', "CYRILLIC SMALL LETTER A"),
+    ('в', 'B', "CYRILLIC SMALL LETTER VE"),
+    ('е', 'e', "CYRILLIC SMALL LETTER IE"),
+    ('ё', 'ë', "CYRILLIC SMALL LETTER IO"),
+    ('һ', 'h', "CYRILLIC SMALL LETTER SHHA"),
+    ('і', 'i', "CYRILLIC SMALL LETTER BYELORUSSIAN-UKRAINIAN I"),
+    ('ј', 'j', "CYRILLIC SMALL LETTER JE"),
+    ('к', 'k', "CYRILLIC SMALL LETTER KA"),
+    ('м', 'M', "CYRILLIC SMALL LETTER EM"),
+    ('н', 'H', "CYRILLIC SMALL LETTER EN"),
+    ('о', 'o', "CYRILLIC SMALL LETTER O"),
+    ('р', 'p', "CYRILLIC SMALL LETTER ER"),
+    ('с', 'c', "CYRILLIC SMALL LETTER ES"),
+    ('т', 'T', "CYRILLIC SMALL LETTER TE"),
+    ('у', 'y', "CYRILLIC SMALL LETTER U"),
+    ('х', 'x', "CYRILLIC SMALL LETTER HA"),
+    ('ѕ', 's', "CYRILLIC SMALL LETTER DZE"),
+    ('ԁ', 'd', "CYRILLIC SMALL LETTER KOMI DE"),
+    ('ԛ', 'q', "CYRILLIC SMALL LETTER QA"),
+    ('ԝ', 'w', "CYRILLIC SMALL LETTER WE"),
+    ('ӏ', 'l', "CYRILLIC SMALL LETTER PALOCHKA"),
+    ('А', 'A', "CYRILLIC CAPITAL LETTER A"),
+    ('В', 'B', "CYRILLIC CAPITAL LETTER VE"),
+    ('Е', 'E', "CYRILLIC CAPITAL LETTER IE"),
+    ('І', 'I', "CYRILLIC CAPITAL LETTER BYELORUSSIAN-UKRAINIAN I"),
+    ('Ј', 'J', "CYRILLIC CAPITAL LETTER JE"),
+    ('К', 'K', "CYRILLIC CAPITAL LETTER KA"),
+    ('М', 'M', "CYRILLIC CAPITAL LETTER EM"),
+    ('Н', 'H', "CYRILLIC CAPITAL LETTER EN"),
+    ('О', 'O', "CYRILLIC CAPITAL LETTER O"),
+    ('Р', 'P', "CYRILLIC CAPITAL LETTER ER"),
+    ('С', 'C', "CYRILLIC CAPITAL LETTER ES"),
+    ('Т', 'T', "CYRILLIC CAPITAL LETTER TE"),
+    ('Х', 'X', "CYRILLIC CAPITAL LETTER HA"),
+    ('Ѕ', 'S', "CYRILLIC CAPITAL LETTER DZE"),
+    ('Ԛ', 'Q', "CYRILLIC CAPITAL LETTER QA"),
+    ('Ԝ', 'W', "CYRILLIC CAPITAL LETTER WE"),
+    ('Ү', 'Y', "CYRILLIC CAPITAL LETTER STRAIGHT U"),
+    ('Ӏ', 'I', "CYRILLIC LETTER PALOCHKA"),
+    // Greek
+    ('ο', 'o', "GREEK SMALL LETTER OMICRON"),
+    ('ν', 'v', "GREEK SMALL LETTER NU"),
+    ('ι', 'i', "GREEK SMALL LETTER IOTA"),
+    ('κ', 'k', "GREEK SMALL LETTER KAPPA"),
+    ('ρ', 'p', "GREEK SMALL LETTER RHO"),
+    ('υ', 'u', "GREEK SMALL LETTER UPSILON"),
+    ('χ', 'x', "GREEK SMALL LETTER CHI"),
+    ('α', 'a', "GREEK SMALL LETTER ALPHA"),
+    ('γ', 'y', "GREEK SMALL LETTER GAMMA"),
+    ('ϲ', 'c', "GREEK LUNATE SIGMA SYMBOL"),
+    ('ϳ', 'j', "GREEK LETTER YOT"),
+    ('Α', 'A', "GREEK CAPITAL LETTER ALPHA"),
+    ('Β', 'B', "GREEK CAPITAL LETTER BETA"),
+    ('Ε', 'E', "GREEK CAPITAL LETTER EPSILON"),
+    ('Ζ', 'Z', "GREEK CAPITAL LETTER ZETA"),
+    ('Η', 'H', "GREEK CAPITAL LETTER ETA"),
+    ('Ι', 'I', "GREEK CAPITAL LETTER IOTA"),
+    ('Κ', 'K', "GREEK CAPITAL LETTER KAPPA"),
+    ('Μ', 'M', "GREEK CAPITAL LETTER MU"),
+    ('Ν', 'N', "GREEK CAPITAL LETTER NU"),
+    ('Ο', 'O', "GREEK CAPITAL LETTER OMICRON"),
+    ('Ρ', 'P', "GREEK CAPITAL LETTER RHO"),
+    ('Τ', 'T', "GREEK CAPITAL LETTER TAU"),
+    ('Υ', 'Y', "GREEK CAPITAL LETTER UPSILON"),
+    ('Χ', 'X', "GREEK CAPITAL LETTER CHI"),
+    ('Ϲ', 'C', "GREEK CAPITAL LUNATE SIGMA SYMBOL"),
+    // Armenian and Latin look-alikes, and modifier letters that look like a prime
+    ('օ', 'o', "ARMENIAN SMALL LETTER OH"),
+    ('ս', 'u', "ARMENIAN SMALL LETTER SEH"),
+    ('ı', 'i', "LATIN SMALL LETTER DOTLESS I"),
+    ('ȷ', 'j', "LATIN SMALL LETTER DOTLESS J"),
+    ('ɑ', 'a', "LATIN SMALL LETTER ALPHA"),
+    ('ɡ', 'g', "LATIN SMALL LETTER SCRIPT G"),
+    ('ℓ', 'l', "SCRIPT SMALL L"),
+    ('ℎ', 'h', "PLANCK CONSTANT"),
+    ('\u{212a}', 'K', "KELVIN SIGN"),
+    ('ʹ', '\'', "MODIFIER LETTER PRIME"),
+    ('ʼ', '\'', "MODIFIER LETTER APOSTROPHE"),
+    ('ˈ', '\'', "MODIFIER LETTER VERTICAL LINE"),
+];
+
+/// Greek letters that are common math symbols on their own (ν, κ, ρ, χ, α, γ …): they are only
+/// suspicious next to Latin letters. Every other look-alike is suspicious anywhere.
+fn usual_math_symbol(c: char) -> bool {
+    matches!(c, 'ν' | 'ι' | 'κ' | 'ρ' | 'υ' | 'χ' | 'α' | 'γ')
+}
+
+/// What `c` looks like and its name, if it is a look-alike of a Latin letter (or of a prime).
+/// Also the fullwidth Latin letters (`ｑ`) and the mathematical alphanumerics other than bold
+/// (`𝑞`, `𝓆`, `𝗊`…), which look like the plain letter in another font; the bold letters are
+/// vectors in this language and stay distinct.
+pub(crate) fn lookalike(c: char) -> Option<(char, String)> {
+    if let Some((_, latin, name)) = LOOKALIKES.iter().find(|(k, _, _)| *k == c) {
+        return Some((*latin, (*name).to_string()));
+    }
+    let u = c as u32;
+    let latin = |i: u32| char::from(if i < 26 { b'A' + i as u8 } else { b'a' + (i - 26) as u8 });
+    match u {
+        0xFF21..=0xFF3A => Some((latin(u - 0xFF21), "FULLWIDTH LATIN CAPITAL LETTER".to_string())),
+        0xFF41..=0xFF5A => Some((latin(u - 0xFF41 + 26), "FULLWIDTH LATIN SMALL LETTER".to_string())),
+        // Mathematical alphanumerics after bold: italic, bold italic, script, …, monospace
+        // (52 letters per style), some of which are holes filled by letterlike symbols.
+        0x1D434..=0x1D6A3 => {
+            Some((latin((u - 0x1D400) % 52), "MATHEMATICAL (non-bold) LATIN LETTER".to_string()))
+        }
+        _ => None,
+    }
+}
+
+/// The name with every look-alike replaced by the Latin letter (or prime) it looks like:
+/// `cоs` with a Cyrillic `о` and `cos` have the same skeleton. Two declared names with one
+/// skeleton and different spellings look the same but are two symbols. Bold letters (vectors)
+/// are kept, so `q` and `𝐪` keep different skeletons.
+pub fn skeleton(name: &str) -> String {
+    name.chars().map(|c| lookalike(c).map_or(c, |(latin, _)| latin)).collect()
+}
+
+/// The warning for a name that holds a look-alike letter: `None` when the name is fine. A Greek
+/// letter that is a common math symbol is fine on its own (`ν`, `ρ`); next to Latin letters
+/// (`ρx` looks like `px`) it is reported too.
+pub(crate) fn confusable(name: &str) -> Option<String> {
+    let has_latin = name.chars().any(|c| c.is_ascii_alphabetic());
+    let (c, (latin, uname)) = name
+        .chars()
+        .filter_map(|c| lookalike(c).map(|l| (c, l)))
+        .find(|(c, _)| has_latin || !usual_math_symbol(*c))?;
+    let looks = if latin == '\'' { "the prime `'`".to_string() } else { format!("Latin `{latin}`") };
+    Some(format!(
+        "`{name}` contains U+{:04X} {uname} (`{c}`), which looks like {looks}: `{name}` and `{}` are different names",
+        c as u32,
+        skeleton(name)
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_named_character_is_forbidden() {
+        for (c, _) in NAMED {
+            assert!(forbidden(*c), "U+{:04X}", *c as u32);
+        }
+        assert!(!forbidden('\t') && !forbidden('\n') && !forbidden(' ') && !forbidden('a'));
+    }
+
+    #[test]
+    fn skeletons() {
+        assert_eq!(skeleton("cоs"), "cos");
+        assert_eq!(skeleton("xʹ"), "x'");
+        assert_eq!(skeleton("𝑞0"), "q0");
+        assert_eq!(skeleton("ｑ"), "q");
+        assert_eq!(skeleton("𝐪"), "𝐪");
+        assert_eq!(skeleton("θ"), "θ");
+    }
+
+    #[test]
+    fn confusables() {
+        assert!(
+            confusable("cоs")
+                .unwrap()
+                .contains("U+043E CYRILLIC SMALL LETTER O (`о`), which looks like Latin `o`")
+        );
+        assert!(confusable("ο").is_some());
+        assert!(confusable("ρx").is_some());
+        for fine in ["θ", "ω", "φ", "α", "ν", "ρ", "x", "q0", "𝐪", "θx"] {
+            assert_eq!(confusable(fine), None, "{fine}");
+        }
+    }
+}
