@@ -951,7 +951,7 @@ fn deep_nesting_is_a_limit_not_a_crash() {
     check_limit(&format!("a = {}b", "-[".repeat(n)), &limits, "max_nesting");
     check_limit(&format!("let {} = b", "(".repeat(n)), &limits, "max_nesting");
     check_limit(&format!("a = b{}", "^T".repeat(n)), &limits, "max_nesting");
-    check_limit(&format!("a = b{}", "\u{305}".repeat(n)), &limits, "max_nesting");
+    check_limit(&format!("a = b{}", "^T\u{305}".repeat(n)), &limits, "max_nesting");
     check_limit(&format!("a = b{}", "ᵀ".repeat(n)), &limits, "max_nesting");
     // Long flat chains build deep trees too.
     check_limit(&format!("a = b{}", " + b".repeat(n)), &limits, "max_nesting");
@@ -1134,4 +1134,39 @@ proptest::proptest! {
             proptest::prop_assert!(ok(s.span), "{:?} in {:?}", s, src);
         }
     }
+}
+
+#[test]
+fn other_ways_text_was_read_differently() {
+    // `2 3` was 6.
+    check_err("(C.1) 6 = 2 3", "two numbers side by side", "1:13");
+    check_err("a = 2² 3", "two numbers side by side", "1:8");
+    check_err("a = x 2.5 3", "two numbers side by side", "1:11");
+    check(
+        "a = 2 x 3 = 2(3) = x^2 3 = <1 2 3>",
+        "(claim a (juxt (juxt 2 x) 3) (juxt 2 (paren 3)) (juxt (pow x 2) 3) (vec 1 2 3))",
+    );
+    // Two combining bars display as one; `q̄̄` was silently q.
+    check_err("a = q\u{304}\u{304}", "two combining bars in a row", "1:7");
+    check_err("a = q\u{305}\u{304}", "two combining bars in a row", "1:7");
+    check("a = (q\u{304})\u{304}", "(claim a (bar (paren (bar q))))");
+    // Superscript letters print as exponents but were letters of a name: `xⁿ` one name.
+    check_err("a = xⁿ", "superscript letter `ⁿ` (U+207F) cannot be read", "1:6");
+    check_err("a = 2ᵃ", "superscript letter `ᵃ`", "1:6");
+    check("a = xᵀ", "(claim a (T x))");
+    // A matrix line starting with a spaced sign: a new row or the entry above continued?
+    check_err("m = [a b\n + c d]", "a matrix row starts with `+` and a space", "2:2");
+    check_err("m = [a b\n  - c d]", "a matrix row starts with `-` and a space", "2:3");
+    check("m = [a b\n  −c d]", "(claim m (mat (a b) ((neg c) d)))");
+    // An operator at the end of a line before a label, a keyword or prose is an error, not a
+    // statement that silently ends early.
+    check_err("(A.1) a = b +\n(A.2) c = d", "expected an expression after `+`, found end of line", "1:14");
+    check_err("a = b ×\nlet c = d", "expected an expression after `×`, found end of line", "1:8");
+    check_err("a = b −\n> prose", "expected an expression after `−`, found end of line", "1:8");
+    // Trailing tokens after a complete expression are errors.
+    check_err("a = b \"c\"", "expected `=` or the end of the statement, found `\"c\"`", "1:7");
+    check_err("assume a = b c)", "unmatched `)`", "1:15");
+    check_err("a = b ²'", "unexpected character `'`", "1:8");
+    check_err("a = (b)'", "unexpected character `'`", "1:8");
+    check_err("a = b’", "unexpected character `’` (U+2019)", "1:6");
 }

@@ -67,6 +67,39 @@ pub(crate) fn forbidden_message(c: char) -> String {
     }
 }
 
+/// A superscript letter (`ⁿ`, `ᵃ`, `ª` …; not `ᵀ`, the transpose): it prints as an exponent, but
+/// would be read as a letter of a name (`xⁿ` one name, `2ⁿ` two times a name), so the lexer
+/// refuses it.
+pub(crate) fn superscript_letter(c: char) -> bool {
+    matches!(
+        c as u32,
+        0xAA | 0xBA
+            | 0x2B0..=0x2B8
+            | 0x2E0..=0x2E4
+            | 0x10FC
+            | 0x1D2C..=0x1D2E
+            | 0x1D30..=0x1D3A
+            | 0x1D3C..=0x1D3F
+            | 0x1D41..=0x1D4D
+            | 0x1D4F..=0x1D61
+            | 0x1D78
+            | 0x1D9B..=0x1DBF
+            | 0x2071
+            | 0x207F
+            | 0x2C7D
+            | 0x2D6F
+            | 0xA69C..=0xA69D
+            | 0xA770
+            | 0xA7F2..=0xA7F4
+            | 0xA7F8..=0xA7F9
+            | 0xAB5C..=0xAB5F
+            | 0xAB69
+            | 0x10781..=0x10785
+            | 0x10787..=0x107B0
+            | 0x107B2..=0x107BA
+    )
+}
+
 /// Letters of other scripts (and other Latin letters) that look like a Latin letter or a prime:
 /// the character, what it looks like, and its Unicode name.
 const LOOKALIKES: &[(char, char, &str)] = &[
@@ -215,6 +248,16 @@ mod tests {
             assert!(forbidden(*c), "U+{:04X}", *c as u32);
         }
         assert!(!forbidden('\t') && !forbidden('\n') && !forbidden(' ') && !forbidden('a'));
+    }
+
+    #[test]
+    fn superscript_letters() {
+        for c in ['ⁿ', 'ⁱ', 'ᵃ', 'ʰ', 'ˣ', 'ᴬ', 'ª', 'ᶻ'] {
+            assert!(superscript_letter(c), "{c}");
+        }
+        for c in ['ᵀ', 'n', 'ᵢ', 'ₙ', '²', 'θ'] {
+            assert!(!superscript_letter(c), "{c}");
+        }
     }
 
     #[test]

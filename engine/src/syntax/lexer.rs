@@ -352,6 +352,22 @@ impl<'a> Lexer<'a> {
                 self.push(Tok::Label(text), start);
                 continue;
             }
+            if chars::superscript_letter(c) {
+                self.pos += c.len_utf8();
+                let span = Span::new(start, self.pos);
+                let d = Diagnostic::error(
+                    "syntax",
+                    span,
+                    format!("superscript letter `{c}` (U+{:04X}) cannot be read", c as u32),
+                )
+                .with_label("prints as an exponent")
+                .with_note(
+                    "an exponent is an integer (`x²`, `x^2`), and a name is plain letters, primes and a \
+                     subscript; `ᵀ` is the only superscript letter (the transpose)",
+                );
+                self.error(start, d);
+                continue;
+            }
             if is_letter(c) {
                 self.name(start);
                 continue;
@@ -489,7 +505,7 @@ impl<'a> Lexer<'a> {
         // Room for the usual name, `x'0` or `𝐪`, with its primes and subscript: one allocation.
         let mut letters = String::with_capacity(12);
         let bold = self.peek().is_some_and(is_bold);
-        let same = |c: char| is_letter(c) && is_bold(c) == bold;
+        let same = |c: char| is_letter(c) && !chars::superscript_letter(c) && is_bold(c) == bold;
         while let Some(c) = self.peek() {
             if same(c) {
                 letters.push(c);

@@ -243,10 +243,20 @@ impl Parser<'_> {
             }
         }
         let mut e = self.postfix(ctx)?;
+        // The last factor, if it is a number as written (maybe with an exponent): `2 3` is refused.
+        let ends_in_number = |n: &Node| match &n.e.kind {
+            ExprKind::Num(_) => Some(n.e.span),
+            ExprKind::Pow { base, .. } if matches!(base.kind, ExprKind::Num(_)) => Some(n.e.span),
+            _ => None,
+        };
+        let mut last_number = ends_in_number(&e);
         // `2 q0 (…)`; in entry mode never across whitespace, which separates entries there.
         while let Some(t) = self.peek() {
             if !self.operand_here(ctx) || (ctx.entry != Entry::No && t.space_before) {
                 break;
+            }
+            if let (Some(prev), Tok::Num(_)) = (last_number, &t.kind) {
+                return Err(self.numbers_side_by_side(prev));
             }
             let at = t.span.start as usize;
             let keyword_call = self.keyword_call_here();
@@ -254,6 +264,7 @@ impl Parser<'_> {
             if keyword_call {
                 self.keyword_call_after_operand(&e, &rhs)?;
             }
+            last_number = ends_in_number(&rhs);
             e = self.binary(BinOp::Juxt, Span::new(at, at), e, rhs)?;
         }
         for &sign in minus.iter().rev() {
@@ -296,9 +307,10 @@ impl Parser<'_> {
                 Tok::Overline => {
                     // Only directly on a name or a closing bracket: `q̄`, `(p q)̄`.
                     let prev = &self.toks[self.pos - 1].kind;
-                    if t.space_before
-                        || !matches!(prev, Tok::Name(_) | Tok::Close(_) | Tok::Bar | Tok::Overline)
-                    {
+                    if *prev == Tok::Overline && !t.space_before {
+                        return Err(self.double_overline());
+                    }
+                    if t.space_before || !matches!(prev, Tok::Name(_) | Tok::Close(_) | Tok::Bar) {
                         return Err(self.misplaced_overline());
                     }
                     self.bump();
@@ -513,6 +525,10 @@ impl Parser<'_> {
                     self.bump();
                     rows.push(std::mem::take(&mut row));
                 }
+                // `[a b\n + c d]`: a new row `+c d`, or `b + c` continued? Not guessed.
+                Tok::Plus | Tok::Minus if matrix && t.line_start && t.space_after => {
+                    return Err(self.sign_starts_row());
+                }
                 _ if matrix && t.line_start => rows.push(std::mem::take(&mut row)),
                 Tok::Plus | Tok::Minus if t.space_before => {}
                 _ if t.space_before && self.operand_here(ctx) => {}
@@ -612,6 +628,44 @@ impl Parser<'_> {
             }
             None => d.with_note("write `(x^a)^b` for the power of a power, or a single integer exponent"),
         };
+        self.fail(d)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn sign_starts_row(&mut self) -> Fail {
+        let sign = self.describe(self.peek());
+        let d = syntax(
+            self.here(),
+            format!("a matrix row starts with {sign} and a space: a new row, or the entry above continued?"),
+        )
+        .with_label("new row or continuation?")
+        .with_note(
+            "a line break in [ ] starts a new row: for a negative first entry write the sign \
+                 without a space (`−c`); to continue the entry above, end its line with the operator",
+        );
+        self.fail(d)
+    }
+
+    /// `q̄̄`: two combining bars on one letter usually display as one.
+    #[cold]
+    #[inline(never)]
+    fn double_overline(&mut self) -> Fail {
+        let d = syntax(self.here(), "two combining bars in a row: they display as one bar")
+            .with_label("a second bar")
+            .with_secondary(self.toks[self.pos - 1].span, "the first bar")
+            .with_note("for the conjugate of a conjugate write `conj(q̄)` or `(q̄)̄`");
+        self.fail(d)
+    }
+
+    /// `2 3`: two numbers side by side would be multiplied, but read like one number.
+    #[cold]
+    #[inline(never)]
+    fn numbers_side_by_side(&mut self, prev: Span) -> Fail {
+        let d = syntax(self.here(), "two numbers side by side")
+            .with_label("a second number")
+            .with_secondary(prev, "right after this number")
+            .with_note("for a product write `2 · 3` as `2*3` or `(2)(3)`; for one number, no space");
         self.fail(d)
     }
 
