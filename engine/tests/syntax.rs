@@ -805,6 +805,10 @@ fn look_alike_letters_are_warned_about() {
     check_warning("a = ρx", "confusable", "GREEK SMALL LETTER RHO", "1:5", "(claim a ρx)");
     check_warning("a = xʹ", "confusable", "MODIFIER LETTER PRIME", "1:5", "(claim a xʹ)");
     check_warning("a = 𝑥", "confusable", "looks like Latin `x`", "1:5", "(claim a 𝑥)");
+    check_warning("a = xˊ", "confusable", "MODIFIER LETTER ACUTE ACCENT", "1:5", "(claim a xˊ)");
+    // A precomposed `ā` is a letter, not the conjugate `a̅` it looks like.
+    check_warning("a = ā", "confusable", "looks like the conjugate `a\u{304}`", "1:5", "(claim a ā)");
+    check("a = a\u{304}", "(claim a (bar a))");
     // Once per name, not at every use.
     let (_, diags) = parse("a = хy + хy + хy", &Limits::default());
     assert_eq!(diags.len(), 1);
@@ -908,6 +912,13 @@ fn control_and_bidi_characters_are_errors() {
     assert_eq!(diags.len(), 1);
     assert!(diags[0].message.contains("nor are the 2 characters after it"), "{}", diags[0].message);
     check("a\t= b\r\nc = d", "(claim a b)\n(claim c d)");
+    // Also right after a backslash in a string (not an "unknown escape" quoting it raw).
+    let d = check_err(
+        "printed a = b\nreading a = b\nerratum \"\\\u{202e}\"",
+        "U+202E RIGHT-TO-LEFT OVERRIDE",
+        "3:11",
+    );
+    assert!(!d.message.contains('\u{202e}'));
     check_err("a = b\rc = d", "U+000D CARRIAGE RETURN (not followed by a line feed)", "1:6");
 }
 

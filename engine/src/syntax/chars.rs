@@ -183,6 +183,29 @@ const LOOKALIKES: &[(char, char, &str)] = &[
     ('ʹ', '\'', "MODIFIER LETTER PRIME"),
     ('ʼ', '\'', "MODIFIER LETTER APOSTROPHE"),
     ('ˈ', '\'', "MODIFIER LETTER VERTICAL LINE"),
+    ('ˊ', '\'', "MODIFIER LETTER ACUTE ACCENT"),
+    ('ˋ', '\'', "MODIFIER LETTER GRAVE ACCENT"),
+    ('ʻ', '\'', "MODIFIER LETTER TURNED COMMA"),
+    ('ʽ', '\'', "MODIFIER LETTER REVERSED COMMA"),
+];
+
+/// Precomposed letters with a macron, which look like the conjugate bar: `ā` is one letter of a
+/// name, `a` + U+0304 the conjugate of `a`.
+const MACRONS: &[(char, char, &str)] = &[
+    ('ā', 'a', "LATIN SMALL LETTER A WITH MACRON"),
+    ('ē', 'e', "LATIN SMALL LETTER E WITH MACRON"),
+    ('ī', 'i', "LATIN SMALL LETTER I WITH MACRON"),
+    ('ō', 'o', "LATIN SMALL LETTER O WITH MACRON"),
+    ('ū', 'u', "LATIN SMALL LETTER U WITH MACRON"),
+    ('ȳ', 'y', "LATIN SMALL LETTER Y WITH MACRON"),
+    ('Ā', 'A', "LATIN CAPITAL LETTER A WITH MACRON"),
+    ('Ē', 'E', "LATIN CAPITAL LETTER E WITH MACRON"),
+    ('Ī', 'I', "LATIN CAPITAL LETTER I WITH MACRON"),
+    ('Ō', 'O', "LATIN CAPITAL LETTER O WITH MACRON"),
+    ('Ū', 'U', "LATIN CAPITAL LETTER U WITH MACRON"),
+    ('Ȳ', 'Y', "LATIN CAPITAL LETTER Y WITH MACRON"),
+    ('ḡ', 'g', "LATIN SMALL LETTER G WITH MACRON"),
+    ('Ḡ', 'G', "LATIN CAPITAL LETTER G WITH MACRON"),
 ];
 
 /// Greek letters that are common math symbols on their own (ν, κ, ρ, χ, α, γ …): they are only
@@ -225,6 +248,14 @@ pub fn skeleton(name: &str) -> String {
 /// letter that is a common math symbol is fine on its own (`ν`, `ρ`); next to Latin letters
 /// (`ρx` looks like `px`) it is reported too.
 pub(crate) fn confusable(name: &str) -> Option<String> {
+    if let Some((c, base, uname)) = name.chars().find_map(|c| MACRONS.iter().find(|(k, _, _)| *k == c)) {
+        return Some(format!(
+            "`{name}` contains U+{:04X} {uname} (`{c}`), one letter of a name, which looks like the \
+             conjugate `{base}\u{304}`; for the conjugate write `{base}` and then U+0304 or U+0305, or \
+             `conj({base})`",
+            *c as u32
+        ));
+    }
     let has_latin = name.chars().any(|c| c.is_ascii_alphabetic());
     let (c, (latin, uname)) = name
         .chars()

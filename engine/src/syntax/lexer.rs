@@ -631,6 +631,10 @@ impl<'a> Lexer<'a> {
                 }
                 Some('\\') => {
                     self.pos += 1;
+                    if control.is_none() && self.forbidden_at(self.pos) {
+                        let c = self.peek_at(self.pos).unwrap_or('\0');
+                        control = Some((Span::new(self.pos, self.pos + c.len_utf8()), c));
+                    }
                     match self.peek() {
                         Some(c @ ('"' | '\\')) => {
                             value.push(c);
