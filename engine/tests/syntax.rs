@@ -1174,6 +1174,22 @@ fn other_ways_text_was_read_differently() {
     check_err("(A.1) a = b +\n(A.2) c = d", "expected an expression after `+`, found end of line", "1:14");
     check_err("a = b ×\nlet c = d", "expected an expression after `×`, found end of line", "1:8");
     check_err("a = b −\n> prose", "expected an expression after `−`, found end of line", "1:8");
+    // `1/2 x` was 1/(2x); printed, (1/2)·x is as usual a reading.
+    check_err("a = 1/2 x", "a product side by side after `/`", "1:7");
+    check_err("a = a / 2b", "a product side by side after `/`", "1:9");
+    check_err("a = a / -b c", "a product side by side after `/`", "1:9");
+    check(
+        "a = (1/2) x = 1/(2 x) = x/2 = 2 x/y = a/b² = a/b/c",
+        "(claim a (juxt (paren (div 1 2)) x) (div 1 (paren (juxt 2 x))) (div x 2) (div (juxt 2 x) y) (div a (pow b 2)) (div (div a b) c))",
+    );
+    // `|a|b|c|` pairs its bars one of two ways.
+    check_err("a = |a|b|c|", "these bars can be read two ways", "1:5");
+    check_err("a = 2|a|b|c|", "these bars can be read two ways", "1:6");
+    check_err("a = |a|(b)|c|", "these bars can be read two ways", "1:5");
+    check(
+        "a = |a||b| = |a| b |c| = |a| (b) |c| = |a + |b||",
+        "(claim a (juxt (abs a) (abs b)) (juxt (juxt (abs a) b) (abs c)) (juxt (juxt (abs a) (paren b)) (abs c)) (abs (add a (abs b))))",
+    );
     // Trailing tokens after a complete expression are errors.
     check_err("a = b \"c\"", "expected `=` or the end of the statement, found `\"c\"`", "1:7");
     check_err("assume a = b c)", "unmatched `)`", "1:15");

@@ -223,6 +223,9 @@ impl Parser<'_> {
         let mut run = run.into_iter();
         let mut lhs = run.next().unwrap_or_else(|| unreachable!());
         for ((op, span), rhs) in ops.into_iter().zip(run) {
+            if op == BinOp::Div && is_juxtaposition(&rhs.e) {
+                return Err(self.juxtaposed_divisor(span, &rhs));
+            }
             lhs = self.binary(op, span, lhs, rhs)?;
         }
         Ok(lhs)
@@ -250,6 +253,9 @@ impl Parser<'_> {
             _ => None,
         };
         let mut last_number = ends_in_number(&e);
+        // `|a|b|c|`: an `|…|` factor, factors written against it, and another `|…|` against them.
+        let is_abs = |n: &Node| matches!(n.e.kind, ExprKind::Abs(_));
+        let mut abs_run: Option<(Span, bool)> = is_abs(&e).then_some((e.e.span, false));
         // `2 q0 (…)`; in entry mode never across whitespace, which separates entries there.
         while let Some(t) = self.peek() {
             if !self.operand_here(ctx) || (ctx.entry != Entry::No && t.space_before) {
@@ -259,8 +265,15 @@ impl Parser<'_> {
                 return Err(self.numbers_side_by_side(prev));
             }
             let at = t.span.start as usize;
+            let attached = !t.space_before;
             let keyword_call = self.keyword_call_here();
             let rhs = self.postfix(ctx)?;
+            abs_run = match (abs_run, attached, is_abs(&rhs)) {
+                (Some((start, true)), true, true) => return Err(self.ambiguous_bars(start.to(rhs.e.span))),
+                (Some((start, _)), true, false) => Some((start, true)),
+                (_, _, true) => Some((rhs.e.span, false)),
+                _ => None,
+            };
             if keyword_call {
                 self.keyword_call_after_operand(&e, &rhs)?;
             }
@@ -647,6 +660,28 @@ impl Parser<'_> {
         self.fail(d)
     }
 
+    /// `1/2 x`: printed, (1/2)·x and 1/(2x) are both usual readings.
+    #[cold]
+    #[inline(never)]
+    fn juxtaposed_divisor(&mut self, slash: Span, rhs: &Node) -> Fail {
+        let d =
+            syntax(rhs.e.span, "a product side by side after `/`: is `a/b c` (a/b)·c or a/(b c)? Bracket it")
+                .with_label("divided by all of this, or only by its first factor?")
+                .with_secondary(slash, "this `/`")
+                .with_note("write `(a/b) c` or `a/(b c)`");
+        self.fail(d)
+    }
+
+    /// `|a|b|c|`: |a|·b·|c| or |a·|b|·c|? The bars do not say.
+    #[cold]
+    #[inline(never)]
+    fn ambiguous_bars(&mut self, span: Span) -> Fail {
+        let d = syntax(span, "these bars can be read two ways: `|a|b|c|` is |a| b |c| or |a |b| c|")
+            .with_label("which bars pair up is not written")
+            .with_note("space or bracket it: `|a| b |c|`, `(|a| b) |c|` or `|(a |b| c)|`");
+        self.fail(d)
+    }
+
     /// `q̄̄`: two combining bars on one letter usually display as one.
     #[cold]
     #[inline(never)]
@@ -727,6 +762,15 @@ impl Parser<'_> {
         };
         self.expected(&what)
     }
+}
+
+/// A product written side by side (maybe under prefix signs): `2 x`, `−2 x`.
+fn is_juxtaposition(e: &Expr) -> bool {
+    let mut e = e;
+    while let ExprKind::Neg(inner) = &e.kind {
+        e = inner;
+    }
+    matches!(e.kind, ExprKind::Binary { op: BinOp::Juxt, .. })
 }
 
 #[cold]
