@@ -1128,7 +1128,7 @@ proptest::proptest! {
     /// Whatever the input: no panic, and every span is inside the text on character boundaries.
     #[test]
     fn never_panics_and_spans_are_in_bounds(
-        src in "([a-z0-9 ()\\[\\]<>⟨⟩|+−*×•∘/^=,;.'′\"#²⁻ᵀ𝐪_\u{304}\n-]|\\(A\\.1\\) |printed |reading |erratum |let |> ){0,40}"
+        src in "([a-z0-9 ()\\[\\]<>⟨⟩|+−*×•∘/^=,;.'′\"#²⁻ᵀ𝐪_\u{304}\n\r\t\u{0}\u{202e}\u{2066}\u{feff}\u{200b}\u{85}оаⁿā-]|\\(A\\.1\\) |printed |reading |erratum |let |> |cross\\(|dot\\(){0,40}"
     ) {
         let (file, diags) = parse(&src, &Limits::default());
         let ok = |s: versor_engine::Span| {
@@ -1143,6 +1143,21 @@ proptest::proptest! {
         }
         for s in &file.stmts {
             proptest::prop_assert!(ok(s.span), "{:?} in {:?}", s, src);
+        }
+        // Whatever the input, the rendered diagnostics never hold a control or invisible
+        // character raw (a carriage return only before a line feed).
+        let out = show(&src, &diags);
+        let raw = out.char_indices().find(|&(i, c)| {
+            versor_engine::diag::must_escape(c) && !(c == '\r' && out.as_bytes().get(i + 1) == Some(&b'\n'))
+        });
+        proptest::prop_assert!(raw.is_none(), "raw {:?} in the rendering of {:?}:\n{}", raw, src, out);
+        // A control or invisible character anywhere (but a BOM at the start) is an error.
+        let body = src.strip_prefix('\u{feff}').unwrap_or(&src);
+        if body.char_indices().any(|(i, c)| {
+            c != '\t' && c != '\n' && versor_engine::diag::must_escape(c)
+                && !(c == '\r' && body.as_bytes().get(i + 1) == Some(&b'\n'))
+        }) {
+            proptest::prop_assert!(diags.iter().any(|d| d.code == "control"), "{:?}", src);
         }
     }
 }

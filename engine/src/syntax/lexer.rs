@@ -618,13 +618,15 @@ impl<'a> Lexer<'a> {
                 }
             }
             match self.peek() {
-                None | Some('\n') => {
+                None | Some('\n') if control.is_none() => {
                     let span = Span::new(start, self.pos);
                     let d = Diagnostic::error("syntax", span, "unterminated string")
                         .with_label("this string has no closing `\"` on its line");
                     self.error(start, d);
                     return;
                 }
+                // The control character is the error to report (and the string ends here).
+                None | Some('\n') => break,
                 Some('"') => {
                     self.pos += 1;
                     break;
