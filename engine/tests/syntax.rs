@@ -825,6 +825,7 @@ fn look_alike_letters_are_warned_about() {
     assert_eq!(skeleton("хр"), "xp");
     assert_eq!(skeleton("𝐪"), "𝐪");
     assert_ne!(skeleton("q"), skeleton("𝐪"));
+    assert_eq!(skeleton("xᵢ"), skeleton("x_i"));
 }
 
 #[test]

@@ -240,9 +240,51 @@ pub(crate) fn lookalike(c: char) -> Option<(char, String)> {
 /// `cоs` with a Cyrillic `о` and `cos` have the same skeleton. Two declared names with one
 /// skeleton and different spellings look the same but are two symbols. Bold letters (vectors)
 /// are kept, so `q` and `𝐪` keep different skeletons.
+///
+/// A subscript letter becomes `_` and the letter (`xᵢ` and `x_i` print alike in a paper), and a
+/// precomposed macron letter its base letter and U+0304 (`ā` looks like the conjugate `a̅`).
 pub fn skeleton(name: &str) -> String {
-    name.chars().map(|c| lookalike(c).map_or(c, |(latin, _)| latin)).collect()
+    let mut out = String::with_capacity(name.len());
+    for c in name.chars() {
+        if let Some((_, base)) = SUBSCRIPT_LETTERS.iter().find(|(k, _)| *k == c) {
+            out.push('_');
+            out.push(*base);
+        } else if let Some((_, base, _)) = MACRONS.iter().find(|(k, _, _)| *k == c) {
+            out.push(*base);
+            out.push('\u{304}');
+        } else {
+            out.push(lookalike(c).map_or(c, |(latin, _)| latin));
+        }
+    }
+    out
 }
+
+/// Subscript letters and the letters they are (Unicode's `<sub>` decompositions).
+const SUBSCRIPT_LETTERS: &[(char, char)] = &[
+    ('ᵢ', 'i'),
+    ('ᵣ', 'r'),
+    ('ᵤ', 'u'),
+    ('ᵥ', 'v'),
+    ('ᵦ', 'β'),
+    ('ᵧ', 'γ'),
+    ('ᵨ', 'ρ'),
+    ('ᵩ', 'φ'),
+    ('ᵪ', 'χ'),
+    ('ₐ', 'a'),
+    ('ₑ', 'e'),
+    ('ₒ', 'o'),
+    ('ₓ', 'x'),
+    ('ₔ', 'ə'),
+    ('ₕ', 'h'),
+    ('ₖ', 'k'),
+    ('ₗ', 'l'),
+    ('ₘ', 'm'),
+    ('ₙ', 'n'),
+    ('ₚ', 'p'),
+    ('ₛ', 's'),
+    ('ₜ', 't'),
+    ('ⱼ', 'j'),
+];
 
 /// The warning for a name that holds a look-alike letter: `None` when the name is fine. A Greek
 /// letter that is a common math symbol is fine on its own (`ν`, `ρ`); next to Latin letters
@@ -299,6 +341,8 @@ mod tests {
         assert_eq!(skeleton("ｑ"), "q");
         assert_eq!(skeleton("𝐪"), "𝐪");
         assert_eq!(skeleton("θ"), "θ");
+        assert_eq!(skeleton("xᵢ"), "x_i");
+        assert_eq!(skeleton("ā"), "a\u{304}");
     }
 
     #[test]
