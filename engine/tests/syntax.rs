@@ -1190,6 +1190,11 @@ fn other_ways_text_was_read_differently() {
     check_err("(A.1) a = b +\n(A.2) c = d", "expected an expression after `+`, found end of line", "1:14");
     check_err("a = b ×\nlet c = d", "expected an expression after `×`, found end of line", "1:8");
     check_err("a = b −\n> prose", "expected an expression after `−`, found end of line", "1:8");
+    // …or before a blank line: `a = b +`, blank, `c = d` was read as `a = b + c = d`.
+    check_err("a = b +\n\nc = d", "expected an expression after `+`, found end of line", "1:8");
+    let (f, _) = parse("a = b +\n\nc = d", &Limits::default());
+    assert_eq!(sx_file(&f), "(claim c d)");
+    check("a = b +\n  c", "(claim a (add b c))");
     // `1/2 x` was 1/(2x); printed, (1/2)·x is as usual a reading.
     check_err("a = 1/2 x", "a product side by side after `/`", "1:7");
     check_err("a = a / 2b", "a product side by side after `/`", "1:9");
@@ -1211,5 +1216,8 @@ fn other_ways_text_was_read_differently() {
     check_err("assume a = b c)", "unmatched `)`", "1:15");
     check_err("a = b ²'", "unexpected character `'`", "1:8");
     check_err("a = (b)'", "unexpected character `'`", "1:8");
-    check_err("a = b’", "unexpected character `’` (U+2019)", "1:6");
+    let d = check_err("a = b’", "unexpected character `’` (U+2019)", "1:6");
+    assert!(d.notes[0].contains("a prime is `'` or `′`"), "{:?}", d.notes);
+    let d = check_err("a = x″", "unexpected character `″` (U+2033)", "1:6");
+    assert!(d.notes[0].contains("two primes"), "{:?}", d.notes);
 }

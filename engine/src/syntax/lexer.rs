@@ -403,7 +403,11 @@ impl<'a> Lexer<'a> {
             let span = Span::new(start, self.pos);
             let mut d = Diagnostic::error("syntax", span, unexpected_message(&self.src[span.range()]))
                 .with_label("not part of the language");
-            if is_prime(c) {
+            if matches!(c, '″' | '‴' | '⁗') {
+                d = d.with_note("write a double prime as two primes, `x''` or `x′′`");
+            } else if matches!(c, '’' | '‘' | '`' | '´') {
+                d = d.with_note("a prime is `'` or `′` (U+2032), directly after a name");
+            } else if is_prime(c) {
                 d = d.with_note("a prime must directly follow a name, as in `x'`");
             } else if c == '_' {
                 d = d.with_note("`_` may only join letters (`x_y`) or start a subscript (`x_0`)");

@@ -134,8 +134,11 @@ fn scan_statement(toks: &[Token], start: usize) -> usize {
                 return k;
             }
             if open.depth() == 0 {
-                let continued =
-                    t.kind == Tok::Eq || toks[k - 1].continues_line() || leads_continuation(toks, k);
+                // A line that starts with `=` or an operator says it continues; after a line that
+                // ends in an operator, a blank line still ends the statement (`a = b +`, a blank
+                // line, `c = d` is two statements, the first unfinished, not `a = b + c = d`).
+                let leads = t.kind == Tok::Eq || leads_continuation(toks, k);
+                let continued = leads || (toks[k - 1].continues_line() && !t.blank_before);
                 // At depth 0 a `>` cannot close anything: it is prose.
                 if !continued || t.kind == Tok::Close(Bracket::Angle) {
                     return k;
@@ -307,6 +310,13 @@ mod tests {
     fn continuations() {
         assert_eq!(statements("a = b +\n c\nd = e\n = f"), ["a = b +\n c", "d = e\n = f"]);
         assert_eq!(statements("a = (b\n c)\nd = e"), ["a = (b\n c)", "d = e"]);
+    }
+
+    #[test]
+    fn a_blank_line_ends_an_unfinished_line() {
+        assert_eq!(statements("a = b +\n\nc = d"), ["a = b +", "c = d"]);
+        assert_eq!(statements("a = b +\n# note\nc"), ["a = b +\n# note\nc"]);
+        assert_eq!(statements("a = b\n\n+ c"), ["a = b\n\n+ c"]);
     }
 
     #[test]
