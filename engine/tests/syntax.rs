@@ -1221,3 +1221,27 @@ fn other_ways_text_was_read_differently() {
     let d = check_err("a = x″", "unexpected character `″` (U+2033)", "1:6");
     assert!(d.notes[0].contains("two primes"), "{:?}", d.notes);
 }
+
+#[test]
+fn hostile_inputs_stay_fast() {
+    let n = 50_000;
+    for src in [
+        format!("a = b{}", "\n+ b".repeat(n)),
+        format!("a = b{}", "\n- b = c".repeat(n)),
+        "(A.1) a = a\n".repeat(n),
+        format!("a = b # {}", "\u{202e}".repeat(n)),
+        format!("a = b{}", "\u{202e}x".repeat(n)),
+        format!("\"{}", "\u{202e}".repeat(n)),
+        (0..n).map(|i| format!("a{i}о = b\n")).collect::<String>(),
+        format!("a = {}", "|a|b".repeat(n)),
+        format!("a = {}", "2^2".repeat(n)),
+        format!("m = [a{}]", "\n + b".repeat(n)),
+    ] {
+        let started = Instant::now();
+        let (_, diags) = parse(&src, &Limits::default());
+        let head: String = src.chars().take(12).collect();
+        assert!(started.elapsed() < Duration::from_secs(10), "{:?} for {head:?}…", started.elapsed());
+        let out = show(&src, &diags[..diags.len().min(3)]);
+        assert!(!out.contains('\u{202e}'));
+    }
+}
