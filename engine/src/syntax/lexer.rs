@@ -5,9 +5,13 @@
 //! else that depends on position (statement ends, the whitespace rule inside vectors and
 //! matrices) is decided by the parser from the flags on each token.
 //!
+//! Control, bidi and invisible characters are refused wherever they are, comments and strings
+//! included (code `control`), and a byte-order mark at the start of the file is skipped.
+//!
 //! Bad input never stops the lexer: an unexpected character, an unterminated string or a number
 //! that is too long becomes a [`Tok::Error`] token carrying its diagnostic, so the parser can
-//! drop just the statement it is in (or, on a `printed` or prose line, discard it unseen).
+//! drop just the statement it is in (or, on a `printed` or prose line, discard it unseen, but for
+//! a `control` error, which is reported there too).
 
 use super::chars;
 use crate::diag::{Diagnostic, Span};

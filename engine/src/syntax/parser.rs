@@ -3,13 +3,17 @@
 //! The work is done in three steps, each in its own place:
 //!
 //! 1. [`split`](split::split) cuts the tokens into statements (a newline at bracket depth 0
-//!    ends one, unless the line ends in an operator or the next one starts with `=`);
+//!    ends one, unless the line ends in an operator and no blank line follows, or the next one
+//!    starts with `=` or a binary operator);
 //! 2. [`balance`](split::balance) matches the brackets of a statement, reporting and repairing
 //!    any that do not match;
 //! 3. recursive descent builds the statement ([`Parser::statement`]) and its expressions
 //!    (`expr.rs`: operands by recursive descent, binary operators grouped by precedence).
 //!
 //! A statement with any error is reported and left out; the next statement is parsed normally.
+//! After the statements, two passes over the whole file: a label used twice is an error (the
+//! second statement is left out), and a name with a look-alike letter of another script gets a
+//! `confusable` warning (see `chars.rs`).
 //! The `printed` line of an erratum block is parsed on its own by the same machinery, and what it
 //! reports goes into the erratum rather than into the file's diagnostics.
 

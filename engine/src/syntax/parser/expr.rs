@@ -7,9 +7,13 @@
 //! 3  ∘ * /                     left-associative
 //!    prefix − +                −a b is −(a b)
 //!    juxtaposition             2 q0 (…), left-associative
-//!    postfix ² ⁻¹ ᵀ ̄ ^n ^T
+//!    postfix ² ⁻¹ ᵀ ̄ ^n ^T       at most one power (`x^2^3` is an error, not (x²)³)
 //!    atoms: number, name, builtin(args), (e), (e, e…), <…>, ⟨…⟩, […], |e|
 //! ```
+//!
+//! What the printed form leaves open is an error, never a choice: a second power, two numbers
+//! side by side (`2 3`), a product side by side after `/` (`1/2 x`), bars that pair up two ways
+//! (`|a|b|c|`), a keyword call after an operand without its two arguments (`a cross(b)`).
 //!
 //! The four binary levels are read flat, `operand (op operand)*`, and then grouped level by level
 //! ([`Parser::group`]) instead of by one function per level: the result is the same tree, but
