@@ -1218,6 +1218,19 @@ fn other_ways_text_was_read_differently() {
     check_err("a = (b)'", "unexpected character `'`", "1:8");
     let d = check_err("a = b’", "unexpected character `’` (U+2019)", "1:6");
     assert!(d.notes[0].contains("a prime is `'` or `′`"), "{:?}", d.notes);
+    for (src, note) in [
+        ("a = b – c", "a dash is not a minus"),
+        ("a = b ⨯ c", "the cross product is `×`"),
+        ("a = b ∙ c", "the dot product is `•`"),
+        ("a = 〈b c〉", "a vector opens with `⟨`"),
+    ] {
+        let (_, diags) = parse(src, &Limits::default());
+        assert!(
+            diags.iter().any(|d| d.is_error() && d.notes.iter().any(|n| n.contains(note))),
+            "{}",
+            show(src, &diags)
+        );
+    }
     let d = check_err("a = x″", "unexpected character `″` (U+2033)", "1:6");
     assert!(d.notes[0].contains("two primes"), "{:?}", d.notes);
 }

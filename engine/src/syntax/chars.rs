@@ -100,6 +100,24 @@ pub(crate) fn superscript_letter(c: char) -> bool {
     )
 }
 
+/// A hint for a character that looks like one of the language's operators or brackets but is
+/// not one (it is an unexpected character, so an error; the hint says what to write).
+pub(crate) fn operator_lookalike(c: char) -> Option<&'static str> {
+    Some(match c {
+        '‐' | '‑' | '‒' | '–' | '—' | '―' | '﹣' | '－' | '⁃' => {
+            "a dash is not a minus: write `-` or `−` (U+2212)"
+        }
+        '⨯' | '✕' | '✖' | '⤫' | '⤬' => "the cross product is `×` (U+00D7) or `cross`",
+        '∙' | '⦁' | '●' | '⸱' | '･' => "the dot product is `•`, `·`, `.` or `dot`",
+        '∗' | '⁎' | '✱' | '＊' => "the product is `*`, `∘` or juxtaposition",
+        '〈' | '〈' | '‹' | '＜' => "a vector opens with `⟨` (U+27E8) or `<`",
+        '〉' | '〉' | '›' | '＞' => "a vector closes with `⟩` (U+27E9) or `>`",
+        '＝' | '⩵' | '≡' => "a claim is written with `=`",
+        '＋' | '➕' => "write `+`",
+        _ => return None,
+    })
+}
+
 /// Letters of other scripts (and other Latin letters) that look like a Latin letter or a prime:
 /// the character, what it looks like, and its Unicode name.
 const LOOKALIKES: &[(char, char, &str)] = &[

@@ -407,7 +407,9 @@ impl<'a> Lexer<'a> {
             let span = Span::new(start, self.pos);
             let mut d = Diagnostic::error("syntax", span, unexpected_message(&self.src[span.range()]))
                 .with_label("not part of the language");
-            if matches!(c, '″' | '‴' | '⁗') {
+            if let Some(note) = chars::operator_lookalike(c) {
+                d = d.with_note(note);
+            } else if matches!(c, '″' | '‴' | '⁗') {
                 d = d.with_note("write a double prime as two primes, `x''` or `x′′`");
             } else if matches!(c, '’' | '‘' | '`' | '´') {
                 d = d.with_note("a prime is `'` or `′` (U+2032), directly after a name");
