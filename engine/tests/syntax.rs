@@ -743,6 +743,17 @@ fn a_line_starting_with_an_operator_continues_the_statement() {
         "printed a = b\nreading a = b\n  + c\nerratum \"c\"",
         "(erratum (printed (claim a b)) (reading (claim a (add b c))) \"c\")",
     );
+    // Nothing to continue: a printed form is one line; prose and the start of the file are not
+    // statements (but a sign there begins a claim).
+    check_err(
+        "printed a = b\n  + c\nreading a = b\nerratum \"x\"",
+        "this line starts with `+`, so it continues the statement above, but the line above is a `printed` line",
+        "2:3",
+    );
+    check_err("× b = c", "but there is no statement above", "1:1");
+    check_err("> prose\n∘ b = c", "but the line above is prose", "2:1");
+    check("> prose\n−b = c", "(prose \"prose\")\n(claim (neg b) c)");
+    check("−b = c", "(claim (neg b) c)");
     // A call of `dot`/`cross` at the start of a line begins a new claim.
     check("a = b\ncross(u, v) = w", "(claim a b)\n(claim (call cross u v) w)");
     // A leading sign on a line that is a claim of its own: continuation or new claim? An error.

@@ -275,6 +275,11 @@ impl<'a> FileParser<'a> {
         let toks = self.seg_toks(i);
         let (label, body) = take_label(toks);
         let end = toks.last().map_or(0, |t| t.span.end);
+        if let Some(d) = self.nothing_to_continue(i) {
+            self.diags.push(d);
+            self.diags.extend(lex_errors(body));
+            return;
+        }
         if let Some(t @ Token { kind: Tok::Kw(kw @ (Kw::Reading | Kw::Erratum)), .. }) = body.first() {
             let msg = format!("`{}` must follow a `printed` line", kw.as_str());
             self.diags
@@ -297,6 +302,33 @@ impl<'a> FileParser<'a> {
             let span = span_of(toks).unwrap_or_default();
             self.stmts.push(Stmt { label, kind, span });
         }
+    }
+
+    /// Segment `i` starts with a binary operator, which continues the statement above, but the
+    /// line above is a `printed` line (one line), prose, or nothing. A leading `+` or `−` after
+    /// prose or at the start of the file is a sign, and begins a claim like any other.
+    fn nothing_to_continue(&self, i: usize) -> Option<Diagnostic> {
+        let start = self.segs[i].start;
+        let t = &self.toks[start];
+        if !split::leads_continuation(self.toks, start) {
+            return None;
+        }
+        let sign = matches!(t.kind, Tok::Plus | Tok::Minus);
+        let above = match i.checked_sub(1).map(|k| self.segs[k].kind) {
+            Some(SegKind::Printed) => "the line above is a `printed` line, and a printed form is one line",
+            Some(SegKind::Prose) if !sign => "the line above is prose",
+            None if !sign => "there is no statement above",
+            _ => return None,
+        };
+        let op = &self.src[t.span.range()];
+        Some(
+            syntax(
+                t.span,
+                format!("this line starts with `{op}`, so it continues the statement above, but {above}"),
+            )
+            .with_label("nothing to continue")
+            .with_note("a line that starts with a binary operator continues the statement on the line above"),
+        )
     }
 
     /// The tokens of segment `i` if it is an ordinary statement line starting with `kw`.
