@@ -5,10 +5,15 @@
 //! else that depends on position (statement ends, the whitespace rule inside vectors and
 //! matrices) is decided by the parser from the flags on each token.
 //!
+//! Control, bidi and invisible characters are refused wherever they are, comments and strings
+//! included (code `control`), and a byte-order mark at the start of the file is skipped.
+//!
 //! Bad input never stops the lexer: an unexpected character, an unterminated string or a number
 //! that is too long becomes a [`Tok::Error`] token carrying its diagnostic, so the parser can
-//! drop just the statement it is in (or, on a `printed` or prose line, discard it unseen).
+//! drop just the statement it is in (or, on a `printed` or prose line, discard it unseen, but for
+//! a `control` error, which is reported there too).
 
+use super::chars;
 use crate::diag::{Diagnostic, Span};
 use crate::limits::Limits;
 
@@ -256,9 +261,12 @@ struct Lexer<'a> {
 /// text of a `printed` line, lexed on its own, still gets file positions). `labels`: recognise
 /// `(A.38)` at line starts (off for the text of a `printed` line, which is a statement body).
 pub(crate) fn lex(src: &str, range: std::ops::Range<usize>, limits: &Limits, labels: bool) -> Vec<Token> {
+    // A byte-order mark at the very start of the file is not text (spans stay offsets into
+    // `src`, so they simply start after it).
+    let bom = range.start == 0 && src[..range.end].starts_with('\u{feff}');
     let mut lx = Lexer {
         src,
-        pos: range.start,
+        pos: range.start + if bom { '\u{feff}'.len_utf8() } else { 0 },
         end: range.end,
         limits,
         labels,
@@ -329,21 +337,39 @@ impl<'a> Lexer<'a> {
                 self.line_has_content = false;
                 continue;
             }
+            if self.forbidden_at(self.pos) {
+                self.forbidden_run(start);
+                continue;
+            }
             if c.is_whitespace() {
                 self.pos += c.len_utf8();
                 self.space = true;
                 continue;
             }
             if c == '#' {
-                self.pos += self.rest().find('\n').unwrap_or(self.end - self.pos);
-                self.space = true;
-                self.line_has_content = true;
+                self.comment();
                 continue;
             }
             let label = (c == '(' && self.line_start && self.labels).then(|| self.label()).flatten();
             if let Some((text, end)) = label {
                 self.pos = end;
                 self.push(Tok::Label(text), start);
+                continue;
+            }
+            if chars::superscript_letter(c) {
+                self.pos += c.len_utf8();
+                let span = Span::new(start, self.pos);
+                let d = Diagnostic::error(
+                    "syntax",
+                    span,
+                    format!("superscript letter `{c}` (U+{:04X}) cannot be read", c as u32),
+                )
+                .with_label("prints as an exponent")
+                .with_note(
+                    "an exponent is an integer (`x²`, `x^2`), and a name is plain letters, primes and a \
+                     subscript; `ᵀ` is the only superscript letter (the transpose)",
+                );
+                self.error(start, d);
                 continue;
             }
             if is_letter(c) {
@@ -373,18 +399,76 @@ impl<'a> Lexer<'a> {
             }
             // One error for a run of stray characters, not one per character.
             while let Some(d) = self.peek().filter(|&d| is_stray(d)) {
+                if self.forbidden_at(self.pos) {
+                    break;
+                }
                 self.pos += d.len_utf8();
             }
             let span = Span::new(start, self.pos);
             let mut d = Diagnostic::error("syntax", span, unexpected_message(&self.src[span.range()]))
                 .with_label("not part of the language");
-            if is_prime(c) {
+            if let Some(note) = chars::operator_lookalike(c) {
+                d = d.with_note(note);
+            } else if matches!(c, '″' | '‴' | '⁗') {
+                d = d.with_note("write a double prime as two primes, `x''` or `x′′`");
+            } else if matches!(c, '’' | '‘' | '`' | '´') {
+                d = d.with_note("a prime is `'` or `′` (U+2032), directly after a name");
+            } else if is_prime(c) {
                 d = d.with_note("a prime must directly follow a name, as in `x'`");
             } else if c == '_' {
                 d = d.with_note("`_` may only join letters (`x_y`) or start a subscript (`x_0`)");
             }
             self.error(start, d);
         }
+    }
+
+    /// Is the character at `pos` one that may not appear in a derivation at all (a control,
+    /// bidi or invisible character, or a carriage return not followed by a line feed)?
+    fn forbidden_at(&self, pos: usize) -> bool {
+        match self.src.as_bytes().get(pos) {
+            None => false,
+            Some(b'\r') => self.src.as_bytes().get(pos + 1) != Some(&b'\n'),
+            Some(&b) if b.is_ascii() => b != b'\t' && b != b'\n' && b.is_ascii_control(),
+            _ => self.peek_at(pos).is_some_and(chars::forbidden),
+        }
+    }
+
+    /// One error for a run of forbidden characters starting at `start`, naming the first.
+    fn forbidden_run(&mut self, start: usize) {
+        let first = self.peek_at(start).unwrap_or('\0');
+        let mut n = 0;
+        while self.pos < self.end && self.forbidden_at(self.pos) {
+            self.pos += self.peek_at(self.pos).map_or(1, char::len_utf8);
+            n += 1;
+        }
+        let mut msg = chars::forbidden_message(first);
+        if n > 1 {
+            msg.push_str(&format!(" (nor are the {} characters after it)", n - 1));
+        }
+        let d = Diagnostic::error("control", Span::new(start, self.pos), msg)
+            .with_label("invisible or control character")
+            .with_note("such characters can make text display differently from what is read; delete them");
+        self.error(start, d);
+        // Not whitespace: the statement it is in (or the line it is on) is not read past it.
+    }
+
+    /// `# …` to the end of the line; a forbidden character in it is still an error (a bidi
+    /// override in a comment can reorder how the code before it is displayed).
+    fn comment(&mut self) {
+        let stop = self.pos + self.rest().find('\n').unwrap_or(self.end - self.pos);
+        while self.pos < stop {
+            if self.forbidden_at(self.pos) {
+                let at = self.pos;
+                let end = self.end;
+                self.end = stop;
+                self.forbidden_run(at);
+                self.end = end;
+            } else {
+                self.pos += self.peek_at(self.pos).map_or(1, char::len_utf8);
+            }
+        }
+        self.space = true;
+        self.line_has_content = true;
     }
 
     /// `(LETTER [A-Za-z0-9]* . DIGITS [A-Za-z0-9']*)` followed by whitespace, a comment or the end.
@@ -431,7 +515,7 @@ impl<'a> Lexer<'a> {
         // Room for the usual name, `x'0` or `𝐪`, with its primes and subscript: one allocation.
         let mut letters = String::with_capacity(12);
         let bold = self.peek().is_some_and(is_bold);
-        let same = |c: char| is_letter(c) && is_bold(c) == bold;
+        let same = |c: char| is_letter(c) && !chars::superscript_letter(c) && is_bold(c) == bold;
         while let Some(c) = self.peek() {
             if same(c) {
                 letters.push(c);
@@ -535,21 +619,34 @@ impl<'a> Lexer<'a> {
         self.pos += 1;
         let mut value = String::new();
         let mut bad_escape: Option<Span> = None;
+        let mut control: Option<(Span, char)> = None;
         loop {
+            if control.is_none() && self.forbidden_at(self.pos) {
+                let c = self.peek_at(self.pos).unwrap_or('\0');
+                if c != '\n' {
+                    control = Some((Span::new(self.pos, self.pos + c.len_utf8()), c));
+                }
+            }
             match self.peek() {
-                None | Some('\n') => {
+                None | Some('\n') if control.is_none() => {
                     let span = Span::new(start, self.pos);
                     let d = Diagnostic::error("syntax", span, "unterminated string")
                         .with_label("this string has no closing `\"` on its line");
                     self.error(start, d);
                     return;
                 }
+                // The control character is the error to report (and the string ends here).
+                None | Some('\n') => break,
                 Some('"') => {
                     self.pos += 1;
                     break;
                 }
                 Some('\\') => {
                     self.pos += 1;
+                    if control.is_none() && self.forbidden_at(self.pos) {
+                        let c = self.peek_at(self.pos).unwrap_or('\0');
+                        control = Some((Span::new(self.pos, self.pos + c.len_utf8()), c));
+                    }
                     match self.peek() {
                         Some(c @ ('"' | '\\')) => {
                             value.push(c);
@@ -567,6 +664,11 @@ impl<'a> Lexer<'a> {
                     self.pos += c.len_utf8();
                 }
             }
+        }
+        if let Some((span, c)) = control {
+            let d = Diagnostic::error("control", span, chars::forbidden_message(c))
+                .with_label("invisible or control character in a string");
+            return self.error(start, d);
         }
         match bad_escape {
             Some(span) => {

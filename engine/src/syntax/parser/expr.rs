@@ -7,9 +7,13 @@
 //! 3  ∘ * /                     left-associative
 //!    prefix − +                −a b is −(a b)
 //!    juxtaposition             2 q0 (…), left-associative
-//!    postfix ² ⁻¹ ᵀ ̄ ^n ^T
+//!    postfix ² ⁻¹ ᵀ ̄ ^n ^T       at most one power (`x^2^3` is an error, not (x²)³)
 //!    atoms: number, name, builtin(args), (e), (e, e…), <…>, ⟨…⟩, […], |e|
 //! ```
+//!
+//! What the printed form leaves open is an error, never a choice: a second power, two numbers
+//! side by side (`2 3`), a product side by side after `/` (`1/2 x`), bars that pair up two ways
+//! (`|a|b|c|`), a keyword call after an operand without its two arguments (`a cross(b)`).
 //!
 //! The four binary levels are read flat, `operand (op operand)*`, and then grouped level by level
 //! ([`Parser::group`]) instead of by one function per level: the result is the same tree, but
@@ -139,8 +143,23 @@ impl Parser<'_> {
         }
     }
 
+    /// `dot(` or `cross(` with the `(` right after the keyword: a call, wherever it stands, so
+    /// `2 cross(u, v)` is 2 · cross(u, v) (never the cross product of 2 and a tuple).
+    fn keyword_call_here(&self) -> bool {
+        matches!(self.peek_kind(), Some(Tok::Kw(Kw::Dot | Kw::Cross)))
+            && self.nth(1).is_some_and(|n| n.kind == Tok::Open(Bracket::Paren) && !n.space_before)
+    }
+
+    /// Can the current token begin an operand (see [`Parser::begins_operand`])?
+    fn operand_here(&self, ctx: Ctx) -> bool {
+        self.peek().is_some_and(|t| Self::begins_operand(t, ctx)) || self.keyword_call_here()
+    }
+
     /// The binary operator at the current token, if it continues the expression.
     fn binary_op(&self, ctx: Ctx) -> Option<BinOp> {
+        if self.keyword_call_here() {
+            return None;
+        }
         let op = match self.peek_kind()? {
             Tok::Plus => BinOp::Add,
             Tok::Minus => BinOp::Sub,
@@ -208,6 +227,9 @@ impl Parser<'_> {
         let mut run = run.into_iter();
         let mut lhs = run.next().unwrap_or_else(|| unreachable!());
         for ((op, span), rhs) in ops.into_iter().zip(run) {
+            if op == BinOp::Div && is_juxtaposition(&rhs.e) {
+                return Err(self.juxtaposed_divisor(span, &rhs));
+            }
             lhs = self.binary(op, span, lhs, rhs)?;
         }
         Ok(lhs)
@@ -228,13 +250,38 @@ impl Parser<'_> {
             }
         }
         let mut e = self.postfix(ctx)?;
+        // The last factor, if it is a number as written (maybe with an exponent): `2 3` is refused.
+        let ends_in_number = |n: &Node| match &n.e.kind {
+            ExprKind::Num(_) => Some(n.e.span),
+            ExprKind::Pow { base, .. } if matches!(base.kind, ExprKind::Num(_)) => Some(n.e.span),
+            _ => None,
+        };
+        let mut last_number = ends_in_number(&e);
+        // `|a|b|c|`: an `|…|` factor, factors written against it, and another `|…|` against them.
+        let is_abs = |n: &Node| matches!(n.e.kind, ExprKind::Abs(_));
+        let mut abs_run: Option<(Span, bool)> = is_abs(&e).then_some((e.e.span, false));
         // `2 q0 (…)`; in entry mode never across whitespace, which separates entries there.
         while let Some(t) = self.peek() {
-            if !Self::begins_operand(t, ctx) || (ctx.entry != Entry::No && t.space_before) {
+            if !self.operand_here(ctx) || (ctx.entry != Entry::No && t.space_before) {
                 break;
             }
+            if let (Some(prev), Tok::Num(_)) = (last_number, &t.kind) {
+                return Err(self.numbers_side_by_side(prev));
+            }
             let at = t.span.start as usize;
+            let attached = !t.space_before;
+            let keyword_call = self.keyword_call_here();
             let rhs = self.postfix(ctx)?;
+            abs_run = match (abs_run, attached, is_abs(&rhs)) {
+                (Some((start, true)), true, true) => return Err(self.ambiguous_bars(start.to(rhs.e.span))),
+                (Some((start, _)), true, false) => Some((start, true)),
+                (_, _, true) => Some((rhs.e.span, false)),
+                _ => None,
+            };
+            if keyword_call {
+                self.keyword_call_after_operand(&e, &rhs)?;
+            }
+            last_number = ends_in_number(&rhs);
             e = self.binary(BinOp::Juxt, Span::new(at, at), e, rhs)?;
         }
         for &sign in minus.iter().rev() {
@@ -245,16 +292,30 @@ impl Parser<'_> {
         Ok(e)
     }
 
-    /// An atom and its postfixes: `q̄ᵀ`, `x^2^3`, `q⁻¹`.
+    /// An atom and its postfixes: `q̄ᵀ`, `q²`, `q⁻¹`. At most one power: `x^2^3`, `x²³`-with-a-gap
+    /// (`x² ³`), `x^2²` are errors, since mathematics reads a stack of powers from the top down
+    /// and the text does not say which is meant.
     fn postfix(&mut self, ctx: Ctx) -> PResult<Node> {
         let mut e = self.atom()?;
+        // The exponent of the power already applied to this atom, if any.
+        let mut powered: Option<(Span, i64)> = None;
         while !self.entry_ends_before(ctx, false) {
+            let is_power = match self.peek_kind() {
+                Some(Tok::Super(_)) => true,
+                Some(Tok::Caret) => !matches!(self.nth(1).map(|n| &n.kind), Some(Tok::Name(n)) if n == "T"),
+                _ => false,
+            };
+            if let (true, Some((first, first_exp))) = (is_power, powered) {
+                return Err(self.stacked_power(first, first_exp));
+            }
             let Some(t) = self.peek() else { break };
             let span = e.e.span.to(t.span);
             e = match t.kind {
                 Tok::Super(exp) => {
                     self.bump();
-                    self.pow(e, exp, span)?
+                    let node = self.pow(e, exp, span)?;
+                    powered = Some((self.toks[self.pos - 1].span, exp));
+                    node
                 }
                 Tok::Transpose => {
                     self.bump();
@@ -263,9 +324,10 @@ impl Parser<'_> {
                 Tok::Overline => {
                     // Only directly on a name or a closing bracket: `q̄`, `(p q)̄`.
                     let prev = &self.toks[self.pos - 1].kind;
-                    if t.space_before
-                        || !matches!(prev, Tok::Name(_) | Tok::Close(_) | Tok::Bar | Tok::Overline)
-                    {
+                    if *prev == Tok::Overline && !t.space_before {
+                        return Err(self.double_overline());
+                    }
+                    if t.space_before || !matches!(prev, Tok::Name(_) | Tok::Close(_) | Tok::Bar) {
                         return Err(self.misplaced_overline());
                     }
                     self.bump();
@@ -273,7 +335,11 @@ impl Parser<'_> {
                 }
                 Tok::Caret => {
                     self.bump();
-                    self.caret(e)?
+                    let node = self.caret(e)?;
+                    if let ExprKind::Pow { exp, exp_span, .. } = &node.e.kind {
+                        powered = Some((*exp_span, *exp));
+                    }
+                    node
                 }
                 _ => break,
             };
@@ -476,9 +542,13 @@ impl Parser<'_> {
                     self.bump();
                     rows.push(std::mem::take(&mut row));
                 }
+                // `[a b\n + c d]`: a new row `+c d`, or `b + c` continued? Not guessed.
+                Tok::Plus | Tok::Minus if matrix && t.line_start && t.space_after => {
+                    return Err(self.sign_starts_row());
+                }
                 _ if matrix && t.line_start => rows.push(std::mem::take(&mut row)),
                 Tok::Plus | Tok::Minus if t.space_before => {}
-                _ if t.space_before && Self::begins_operand(t, ctx) => {}
+                _ if t.space_before && self.operand_here(ctx) => {}
                 _ => return Err(self.bad_separator(b)),
             }
         }
@@ -508,6 +578,133 @@ impl Parser<'_> {
         let d = syntax(self.here(), format!("expected {what}, found {found}"))
             .with_label(format!("expected {what}"))
             .with_secondary(open, "to close this");
+        self.fail(d)
+    }
+
+    /// `a cross(b)`: a keyword call right after an operand is a product with the call; with
+    /// other than two arguments it was surely meant as the infix operator, so say so.
+    fn keyword_call_after_operand(&mut self, lhs: &Node, call: &Node) -> PResult<()> {
+        let ExprKind::Call { func, args } = &call.e.kind else { return Ok(()) };
+        if args.len() == 2 {
+            return Ok(());
+        }
+        let (name, symbol) = if func.name == "dot" { ("dot", "•") } else { ("cross", "×") };
+        let d = syntax(
+            func.span,
+            format!(
+                "`{name}(` right after an operand is a call of `{name}` times that operand, \
+                 and this call has {} argument{}",
+                args.len(),
+                if args.len() == 1 { "" } else { "s" }
+            ),
+        )
+        .with_label(format!("`{name}(…)` with the `(` attached is a call"))
+        .with_secondary(lhs.e.span, "multiplied by this")
+        .with_note(format!(
+            "for the product write `a {symbol} (b)` or `a {name} (b)` (with a space); for the call, \
+             `{name}(a, b)`"
+        ));
+        Err(self.fail(d))
+    }
+
+    /// A second exponent on a power (`2^3^2`, `x²^3`, `x^2²`): which is taken first is not written.
+    #[cold]
+    #[inline(never)]
+    fn stacked_power(&mut self, first: Span, first_exp: i64) -> Fail {
+        let second = self.here();
+        // The second exponent as written, when it is one (for the suggestion).
+        let second_exp = match self.peek_kind() {
+            Some(Tok::Super(n)) => Some(*n),
+            _ => {
+                let mut i = self.pos + 1;
+                let paren = self.toks.get(i).is_some_and(|t| t.kind == Tok::Open(Bracket::Paren));
+                i += usize::from(paren);
+                let negative = self.toks.get(i).is_some_and(|t| t.kind == Tok::Minus);
+                i += usize::from(negative);
+                match self.toks.get(i).map(|t| &t.kind) {
+                    Some(Tok::Num(d)) => d.parse::<i64>().ok().map(|n| if negative { -n } else { n }),
+                    _ => None,
+                }
+            }
+        };
+        let mut d =
+            syntax(second, "stacked powers need brackets: the text does not say which power is taken first")
+                .with_label("a second exponent")
+                .with_secondary(first, "first exponent");
+        d = match second_exp {
+            Some(b) => {
+                let product = first_exp.checked_mul(b).map_or("…".to_string(), |n| n.to_string());
+                let tower = u32::try_from(b)
+                    .ok()
+                    .and_then(|b| first_exp.checked_pow(b))
+                    .map_or("…".to_string(), |n| n.to_string());
+                d.with_note(format!(
+                    "write `(x^{first_exp})^{b}` for the power of a power (x^{product}), or the single exponent \
+                     `x^{tower}` for x^({first_exp}^{b}) as mathematics reads `x^{first_exp}^{b}`"
+                ))
+            }
+            None => d.with_note("write `(x^a)^b` for the power of a power, or a single integer exponent"),
+        };
+        self.fail(d)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn sign_starts_row(&mut self) -> Fail {
+        let sign = self.describe(self.peek());
+        let d = syntax(
+            self.here(),
+            format!("a matrix row starts with {sign} and a space: a new row, or the entry above continued?"),
+        )
+        .with_label("new row or continuation?")
+        .with_note(
+            "a line break in [ ] starts a new row: for a negative first entry write the sign \
+                 without a space (`−c`); to continue the entry above, end its line with the operator",
+        );
+        self.fail(d)
+    }
+
+    /// `1/2 x`: printed, (1/2)·x and 1/(2x) are both usual readings.
+    #[cold]
+    #[inline(never)]
+    fn juxtaposed_divisor(&mut self, slash: Span, rhs: &Node) -> Fail {
+        let d =
+            syntax(rhs.e.span, "a product side by side after `/`: is `a/b c` (a/b)·c or a/(b c)? Bracket it")
+                .with_label("divided by all of this, or only by its first factor?")
+                .with_secondary(slash, "this `/`")
+                .with_note("write `(a/b) c` or `a/(b c)`");
+        self.fail(d)
+    }
+
+    /// `|a|b|c|`: |a|·b·|c| or |a·|b|·c|? The bars do not say.
+    #[cold]
+    #[inline(never)]
+    fn ambiguous_bars(&mut self, span: Span) -> Fail {
+        let d = syntax(span, "these bars can be read two ways: `|a|b|c|` is |a| b |c| or |a |b| c|")
+            .with_label("which bars pair up is not written")
+            .with_note("space or bracket it: `|a| b |c|`, `(|a| b) |c|` or `|(a |b| c)|`");
+        self.fail(d)
+    }
+
+    /// `q̄̄`: two combining bars on one letter usually display as one.
+    #[cold]
+    #[inline(never)]
+    fn double_overline(&mut self) -> Fail {
+        let d = syntax(self.here(), "two combining bars in a row: they display as one bar")
+            .with_label("a second bar")
+            .with_secondary(self.toks[self.pos - 1].span, "the first bar")
+            .with_note("for the conjugate of a conjugate write `conj(q̄)` or `(q̄)̄`");
+        self.fail(d)
+    }
+
+    /// `2 3`: two numbers side by side would be multiplied, but read like one number.
+    #[cold]
+    #[inline(never)]
+    fn numbers_side_by_side(&mut self, prev: Span) -> Fail {
+        let d = syntax(self.here(), "two numbers side by side")
+            .with_label("a second number")
+            .with_secondary(prev, "right after this number")
+            .with_note("for a product write `2 · 3` as `2*3` or `(2)(3)`; for one number, no space");
         self.fail(d)
     }
 
@@ -569,6 +766,15 @@ impl Parser<'_> {
         };
         self.expected(&what)
     }
+}
+
+/// A product written side by side (maybe under prefix signs): `2 x`, `−2 x`.
+fn is_juxtaposition(e: &Expr) -> bool {
+    let mut e = e;
+    while let ExprKind::Neg(inner) = &e.kind {
+        e = inner;
+    }
+    matches!(e.kind, ExprKind::Binary { op: BinOp::Juxt, .. })
 }
 
 #[cold]
