@@ -259,6 +259,7 @@ pub fn replay_focused(file_name: &str, source: &str, limits: &Limits, focus: Opt
         diags: Vec::new(),
         items: Vec::new(),
         checking: true,
+        skeletons: HashMap::new(),
     };
     if source.len() > limits.max_file_bytes {
         r.diags.push(
@@ -302,6 +303,8 @@ struct Replayer<'s> {
     items: Vec<Item>,
     /// Whether the claims of the current statement are checked (see [`replay_focused`]).
     checking: bool,
+    /// The first name of each look-alike skeleton declared or defined so far.
+    skeletons: HashMap<String, (String, Span)>,
 }
 
 /// A definition site: the statement and which part of its pattern a name is.
@@ -362,6 +365,28 @@ impl<'s> Replayer<'s> {
         false
     }
 
+    /// Warns when `id` looks like an earlier name (same skeleton) but is a different one:
+    /// `qо` with a Cyrillic о is not `qo`.
+    fn look_alike(&mut self, id: &ast::Ident) {
+        let key = syntax::skeleton(&id.name);
+        match self.skeletons.get(&key) {
+            Some((other, at)) if *other != id.name => {
+                let d = Diagnostic::warning(
+                    "confusable",
+                    id.span,
+                    format!("`{}` looks like `{other}` but is a different name", id.name),
+                )
+                .with_label("a second name that prints like the first")
+                .with_secondary(*at, "the name it looks like");
+                self.diags.push(d);
+            }
+            Some(_) => {}
+            None => {
+                self.skeletons.insert(key, (id.name.clone(), id.span));
+            }
+        }
+    }
+
     /// All `symbols` statements, in file order, become variables.
     fn declare_symbols(&mut self, file: &ast::File) {
         let mut first: HashMap<String, Span> = HashMap::new();
@@ -372,6 +397,7 @@ impl<'s> Replayer<'s> {
                 if self.reserved(id) {
                     continue;
                 }
+                self.look_alike(id);
                 if let Some(&prev) = first.get(&id.name) {
                     self.diags.push(
                         Diagnostic::error("name", id.span, format!("`{}` is declared twice", id.name))
@@ -426,6 +452,7 @@ impl<'s> Replayer<'s> {
                 if self.reserved(id) {
                     continue;
                 }
+                self.look_alike(id);
                 if let Some(&(_, prev)) = site.get(&id.name) {
                     self.diags.push(
                         Diagnostic::error("name", id.span, format!("`{}` is defined twice", id.name))

@@ -174,3 +174,15 @@ fn errata_are_confirmed_only_by_what_is_wrong_with_the_printed_form() {
     let text = versor_engine::report::text::render(&r, false);
     assert!(text.contains("reading: assume x = 1"), "{text}");
 }
+
+#[test]
+fn names_that_print_alike_are_warned() {
+    // The second `qo` has a Cyrillic о: two symbols that print the same.
+    let r = run("symbols qo q\u{43e}\n(C.1) qo = q\u{43e}\n");
+    assert!(
+        r.diagnostics.iter().any(|d| d.code == "confusable" && d.message.contains("looks like `qo`")),
+        "{:#?}",
+        r.diagnostics
+    );
+    assert!(!verdict(&r, "C.1").unwrap().holds(), "they are two symbols, so the claim is false");
+}
