@@ -20,6 +20,7 @@ pub use diag::{Diagnostic, Severity, Span};
 pub use limits::Limits;
 pub mod check;
 pub mod lower;
+pub mod recheck;
 pub mod replay;
 pub mod report;
 pub mod sample;

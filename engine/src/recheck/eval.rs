@@ -1,0 +1,600 @@
+//! The re-checker's evaluator: syntax tree → exact values, written again from the language's
+//! definition without the engine's lowering, typed DAG or value code.
+//!
+//! A value is one of five kinds (scalar, vector, row, quaternion scalar first, 3×3 matrix
+//! row-major) whose entries are `num[i] / den`: polynomials in the real symbols over one common
+//! denominator. Every division and inverse records its divisor (the numerator of the scalar
+//! divided by; for a quaternion inverse the numerator of |q|²): a value is only meant where every
+//! divisor is nonzero, and the verdicts are about those real points only. Anything that cannot be
+//! evaluated — a kind mismatch, an unknown name, a malformed literal — is an `Err` with a message,
+//! never a panic.
+
+use std::rc::Rc;
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::Zero;
+
+use super::npoly::NPoly;
+use crate::syntax::ast::{BinOp, Expr, ExprKind};
+
+/// The kind of a value. Vectors are columns; a transposed vector is a row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    Scalar,
+    Vector,
+    Row,
+    Quaternion,
+    Matrix,
+}
+
+impl Kind {
+    pub fn len(self) -> usize {
+        match self {
+            Kind::Scalar => 1,
+            Kind::Vector | Kind::Row => 3,
+            Kind::Quaternion => 4,
+            Kind::Matrix => 9,
+        }
+    }
+
+    pub fn is_empty(self) -> bool {
+        false
+    }
+
+    /// `(rows, columns)` of the kind seen as a matrix, for the products of linear algebra.
+    fn dims(self) -> Option<(usize, usize)> {
+        match self {
+            Kind::Matrix => Some((3, 3)),
+            Kind::Vector => Some((3, 1)),
+            Kind::Row => Some((1, 3)),
+            _ => None,
+        }
+    }
+}
+
+/// `num[i] / den` for each entry `i`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Val {
+    pub kind: Kind,
+    pub num: Vec<NPoly>,
+    pub den: NPoly,
+}
+
+/// A value and the divisors it was computed with (each must be nonzero where it is meant).
+#[derive(Clone, Debug)]
+pub struct Evaluated {
+    pub value: Val,
+    pub divisors: Vec<NPoly>,
+}
+
+/// What a name (not a builtin constant) stands for.
+pub enum Lookup {
+    Symbol,
+    Value(Rc<Evaluated>),
+}
+
+/// Resolves names: the re-checker's context implements it over the file's symbols and `let`s.
+pub trait Names {
+    fn lookup(&self, name: &str) -> Result<Lookup, String>;
+}
+
+type R<T> = Result<T, String>;
+
+impl Val {
+    pub fn new(kind: Kind, num: Vec<NPoly>) -> Val {
+        Val { kind, num, den: NPoly::one() }
+    }
+
+    pub fn zero(kind: Kind) -> Val {
+        Val::new(kind, vec![NPoly::zero(); kind.len()])
+    }
+
+    fn scalar(p: NPoly) -> Val {
+        Val::new(Kind::Scalar, vec![p])
+    }
+
+    fn identity() -> Val {
+        Val::new(
+            Kind::Matrix,
+            (0..9).map(|i| if i % 4 == 0 { NPoly::one() } else { NPoly::zero() }).collect(),
+        )
+    }
+
+    /// The quaternion 1, i, j or k.
+    fn unit(axis: usize) -> Val {
+        Val::new(
+            Kind::Quaternion,
+            (0..4).map(|i| if i == axis { NPoly::one() } else { NPoly::zero() }).collect(),
+        )
+    }
+
+    fn with(&self, kind: Kind, num: Vec<NPoly>) -> Val {
+        Val { kind, num, den: self.den.clone() }
+    }
+
+    fn neg(&self) -> Val {
+        self.with(self.kind, self.num.iter().map(NPoly::neg).collect())
+    }
+
+    /// `a ± b` of one kind, over the product of the denominators (or the shared one).
+    fn add(&self, b: &Val, sign: i64) -> Val {
+        let s = |p: &NPoly| if sign < 0 { p.neg() } else { p.clone() };
+        if self.den == b.den {
+            let num = self.num.iter().zip(&b.num).map(|(x, y)| x.add(&s(y))).collect();
+            return self.with(self.kind, num);
+        }
+        let num = self.num.iter().zip(&b.num).map(|(x, y)| x.mul(&b.den).add(&s(y).mul(&self.den))).collect();
+        Val { kind: self.kind, num, den: self.den.mul(&b.den) }
+    }
+
+    /// `s · self` for a scalar `s`.
+    fn scale(&self, s: &Val) -> Val {
+        Val {
+            kind: self.kind,
+            num: self.num.iter().map(|p| p.mul(&s.num[0])).collect(),
+            den: self.den.mul(&s.den),
+        }
+    }
+
+    fn conj(&self) -> Val {
+        let num =
+            self.num.iter().enumerate().map(|(i, p)| if i == 0 { p.clone() } else { p.neg() }).collect();
+        self.with(self.kind, num)
+    }
+
+    fn transpose(&self) -> Val {
+        match self.kind {
+            Kind::Matrix => {
+                self.with(Kind::Matrix, (0..9).map(|i| self.num[3 * (i % 3) + i / 3].clone()).collect())
+            }
+            Kind::Vector => self.with(Kind::Row, self.num.clone()),
+            _ => self.with(Kind::Vector, self.num.clone()),
+        }
+    }
+
+    /// Σ numᵢ² over den²: the squared norm of any kind but a matrix.
+    fn norm2(&self) -> Val {
+        let s = self.num.iter().fold(NPoly::zero(), |acc, p| acc.add(&p.mul(p)));
+        Val { kind: Kind::Scalar, num: vec![s], den: self.den.mul(&self.den) }
+    }
+}
+
+/// `(a0, 𝐚)(b0, 𝐛) = (a0 b0 − 𝐚•𝐛, a0 𝐛 + b0 𝐚 + 𝐚 × 𝐛)`.
+fn hamilton(a: &Val, b: &Val) -> Val {
+    let (x, y) = (&a.num, &b.num);
+    let m = |i: usize, j: usize| x[i].mul(&y[j]);
+    let num = vec![
+        m(0, 0).sub(&m(1, 1)).sub(&m(2, 2)).sub(&m(3, 3)),
+        m(0, 1).add(&m(1, 0)).add(&m(2, 3)).sub(&m(3, 2)),
+        m(0, 2).add(&m(2, 0)).add(&m(3, 1)).sub(&m(1, 3)),
+        m(0, 3).add(&m(3, 0)).add(&m(1, 2)).sub(&m(2, 1)),
+    ];
+    Val { kind: Kind::Quaternion, num, den: a.den.mul(&b.den) }
+}
+
+fn dot(a: &Val, b: &Val) -> Val {
+    let s = (0..3).fold(NPoly::zero(), |acc, i| acc.add(&a.num[i].mul(&b.num[i])));
+    Val { kind: Kind::Scalar, num: vec![s], den: a.den.mul(&b.den) }
+}
+
+fn cross(a: &Val, b: &Val) -> Val {
+    let (x, y) = (&a.num, &b.num);
+    let c = |i: usize, j: usize| x[i].mul(&y[j]).sub(&x[j].mul(&y[i]));
+    Val { kind: Kind::Vector, num: vec![c(1, 2), c(2, 0), c(0, 1)], den: a.den.mul(&b.den) }
+}
+
+/// The matrix product of two kinds seen as matrices (3×3, 3×1, 1×3), when the sizes fit.
+fn matmul(a: &Val, b: &Val) -> Option<Val> {
+    let ((ar, ac), (br, bc)) = (a.kind.dims()?, b.kind.dims()?);
+    if ac != br {
+        return None;
+    }
+    let kind = match (ar, bc) {
+        (3, 3) => Kind::Matrix,
+        (3, 1) => Kind::Vector,
+        (1, 3) => Kind::Row,
+        _ => Kind::Scalar,
+    };
+    let mut num = Vec::with_capacity(ar * bc);
+    for r in 0..ar {
+        for c in 0..bc {
+            num.push(
+                (0..ac).fold(NPoly::zero(), |acc, k| acc.add(&a.num[r * ac + k].mul(&b.num[k * bc + c]))),
+            );
+        }
+    }
+    Some(Val { kind, num, den: a.den.mul(&b.den) })
+}
+
+fn det(m: &Val) -> Val {
+    let e = |r: usize, c: usize| &m.num[3 * r + c];
+    let minor =
+        |r0: usize, r1: usize, c0: usize, c1: usize| e(r0, c0).mul(e(r1, c1)).sub(&e(r0, c1).mul(e(r1, c0)));
+    let d = e(0, 0)
+        .mul(&minor(1, 2, 1, 2))
+        .sub(&e(0, 1).mul(&minor(1, 2, 0, 2)))
+        .add(&e(0, 2).mul(&minor(1, 2, 0, 1)));
+    Val { kind: Kind::Scalar, num: vec![d], den: m.den.pow(3) }
+}
+
+/// A number as written: digits, optionally a point and more digits; exact.
+pub fn parse_number(text: &str) -> Option<BigRational> {
+    let (int, frac) = text.split_once('.').unwrap_or((text, ""));
+    let digits = |t: &str| t.bytes().all(|b| b.is_ascii_digit());
+    if int.is_empty() || !digits(int) || !digits(frac) || (text.contains('.') && frac.is_empty()) {
+        return None;
+    }
+    let n: BigInt = format!("{int}{frac}").parse().ok()?;
+    let d = num_traits::pow(BigInt::from(10), frac.len());
+    Some(BigRational::new(n, d))
+}
+
+/// All groupings of operands `lo..hi` as nested pairs, left-nested first (the engine's order).
+#[derive(Clone, Debug)]
+pub enum Group {
+    Leaf(usize),
+    Pair(Box<Group>, Box<Group>),
+}
+
+pub fn groupings(lo: usize, hi: usize) -> Vec<Group> {
+    if hi - lo == 1 {
+        return vec![Group::Leaf(lo)];
+    }
+    let mut out = Vec::new();
+    for split in (lo + 1..hi).rev() {
+        for l in groupings(lo, split) {
+            for r in groupings(split, hi) {
+                out.push(Group::Pair(Box::new(l.clone()), Box::new(r)));
+            }
+        }
+    }
+    out
+}
+
+/// The number of unbracketed `×` chains in `e`, nested ones included.
+pub fn count_chains(e: &Expr) -> usize {
+    let inner = |xs: &mut dyn Iterator<Item = &Expr>| xs.map(count_chains).sum::<usize>();
+    match &e.kind {
+        ExprKind::Num(_) | ExprKind::Name(_) => 0,
+        ExprKind::Paren(a)
+        | ExprKind::Neg(a)
+        | ExprKind::Pow { base: a, .. }
+        | ExprKind::Transpose(a)
+        | ExprKind::Conj(a)
+        | ExprKind::Abs(a) => count_chains(a),
+        ExprKind::Binary { lhs, rhs, .. } => count_chains(lhs) + count_chains(rhs),
+        ExprKind::CrossChain { items, .. } => 1 + inner(&mut items.iter()),
+        ExprKind::Call { args: xs, .. } | ExprKind::Tuple(xs) | ExprKind::VecLit(xs) => inner(&mut xs.iter()),
+        ExprKind::MatLit(rows) => inner(&mut rows.iter().flatten()),
+    }
+}
+
+/// Whether `e` is a literal zero (`0`, `0.0`, in any parentheses): compared with a non-scalar
+/// side it is the zero of that kind.
+pub fn is_zero_literal(e: &Expr) -> bool {
+    match &e.kind {
+        ExprKind::Paren(x) => is_zero_literal(x),
+        ExprKind::Num(t) => parse_number(t).is_some_and(|n| n.is_zero()),
+        _ => false,
+    }
+}
+
+/// The builtin functions and their arities.
+const FUNCTIONS: &[(&str, usize)] = &[
+    ("conj", 1),
+    ("vec", 1),
+    ("scalar", 1),
+    ("dot", 2),
+    ("cross", 2),
+    ("skew", 1),
+    ("transpose", 1),
+    ("norm2", 1),
+    ("inv", 1),
+    ("outer", 2),
+    ("trace", 1),
+    ("det", 1),
+];
+
+/// Names that are builtin (constants and functions): never a symbol or a definition.
+pub fn is_reserved(name: &str) -> bool {
+    matches!(name, "i" | "j" | "k" | "I") || FUNCTIONS.iter().any(|f| f.0 == name)
+}
+
+/// One evaluation: the groupings to use for the chains met, and the divisors met so far.
+pub struct Eval<'n> {
+    names: &'n dyn Names,
+    /// `None`: an unbracketed chain is an error (definitions and hypotheses).
+    picks: Option<&'n [usize]>,
+    next_pick: usize,
+    pub divisors: Vec<NPoly>,
+}
+
+impl<'n> Eval<'n> {
+    pub fn new(names: &'n dyn Names, picks: Option<&'n [usize]>) -> Eval<'n> {
+        Eval { names, picks, next_pick: 0, divisors: Vec::new() }
+    }
+
+    fn divisor(&mut self, d: NPoly) {
+        if !self.divisors.contains(&d) {
+            self.divisors.push(d);
+        }
+    }
+
+    pub fn expr(&mut self, e: &Expr) -> R<Val> {
+        match &e.kind {
+            ExprKind::Num(t) => parse_number(t)
+                .map(|c| Val::scalar(NPoly::constant(c)))
+                .ok_or(format!("`{t}` is not a number")),
+            ExprKind::Name(id) => self.name(&id.name),
+            ExprKind::Paren(a) => self.expr(a),
+            ExprKind::Neg(a) => Ok(self.expr(a)?.neg()),
+            ExprKind::Binary { op, lhs, rhs, .. } => {
+                let l = self.expr(lhs)?;
+                let r = self.expr(rhs)?;
+                self.binary(*op, l, r)
+            }
+            ExprKind::CrossChain { items, .. } => {
+                let Some(picks) = self.picks else {
+                    return Err(
+                        "an unbracketed × chain where no grouping is given (a definition or hypothesis)"
+                            .into(),
+                    );
+                };
+                let Some(&pick) = picks.get(self.next_pick) else {
+                    return Err(format!(
+                        "no grouping given for unbracketed × chain number {}",
+                        self.next_pick + 1
+                    ));
+                };
+                self.next_pick += 1;
+                let vals = items.iter().map(|x| self.expr(x)).collect::<R<Vec<_>>>()?;
+                let all = groupings(0, items.len());
+                let g = all
+                    .get(pick)
+                    .ok_or(format!("grouping {pick} of a {}-operand chain does not exist", items.len()))?;
+                grouped(g, &vals)
+            }
+            ExprKind::Call { func, args } => self.call(&func.name, args),
+            ExprKind::Tuple(items) => {
+                let [s, v] = items.as_slice() else {
+                    return Err(format!("a quaternion is (scalar, vector), not a {}-tuple", items.len()));
+                };
+                let (s, v) = (self.expr(s)?, self.expr(v)?);
+                if (s.kind, v.kind) != (Kind::Scalar, Kind::Vector) {
+                    return Err(format!(
+                        "a quaternion is (scalar, vector), not ({:?}, {:?})",
+                        s.kind, v.kind
+                    ));
+                }
+                Ok(assemble(Kind::Quaternion, &[s, v]))
+            }
+            ExprKind::VecLit(items) => {
+                if items.len() != 3 {
+                    return Err(format!("a vector has 3 components, not {}", items.len()));
+                }
+                let vals = self.scalars(items.iter())?;
+                Ok(assemble(Kind::Vector, &vals))
+            }
+            ExprKind::MatLit(rows) => {
+                if rows.len() != 3 || rows.iter().any(|r| r.len() != 3) {
+                    return Err("a matrix literal must be 3×3".into());
+                }
+                let vals = self.scalars(rows.iter().flatten())?;
+                Ok(assemble(Kind::Matrix, &vals))
+            }
+            ExprKind::Pow { base, exp, .. } => self.pow(base, *exp),
+            ExprKind::Transpose(a) => {
+                let v = self.expr(a)?;
+                match v.kind {
+                    Kind::Matrix | Kind::Vector | Kind::Row => Ok(v.transpose()),
+                    k => Err(format!("ᵀ of a {k:?}")),
+                }
+            }
+            ExprKind::Conj(a) => {
+                let v = self.expr(a)?;
+                match v.kind {
+                    Kind::Quaternion => Ok(v.conj()),
+                    Kind::Scalar => Ok(v),
+                    k => Err(format!("the bar conjugates a quaternion, not a {k:?}")),
+                }
+            }
+            ExprKind::Abs(_) => Err("|…| is only meaningful to an even power".into()),
+        }
+    }
+
+    fn scalars<'e>(&mut self, items: impl Iterator<Item = &'e Expr>) -> R<Vec<Val>> {
+        let mut out = Vec::new();
+        for it in items {
+            let v = self.expr(it)?;
+            if v.kind != Kind::Scalar {
+                return Err(format!("an entry must be a scalar, not a {:?}", v.kind));
+            }
+            out.push(v);
+        }
+        Ok(out)
+    }
+
+    fn name(&mut self, name: &str) -> R<Val> {
+        match name {
+            "i" => return Ok(Val::unit(1)),
+            "j" => return Ok(Val::unit(2)),
+            "k" => return Ok(Val::unit(3)),
+            "I" => return Ok(Val::identity()),
+            _ => {}
+        }
+        match self.names.lookup(name)? {
+            Lookup::Symbol => Ok(Val::scalar(NPoly::var(name))),
+            Lookup::Value(ev) => {
+                for d in &ev.divisors {
+                    self.divisor(d.clone());
+                }
+                Ok(ev.value.clone())
+            }
+        }
+    }
+
+    fn binary(&mut self, op: BinOp, l: Val, r: Val) -> R<Val> {
+        use Kind::*;
+        let (lk, rk) = (l.kind, r.kind);
+        match op {
+            BinOp::Add | BinOp::Sub => {
+                let sign = if op == BinOp::Add { 1 } else { -1 };
+                let lift =
+                    |v: Val| if v.kind == Scalar { assemble(Quaternion, &[v, Val::zero(Vector)]) } else { v };
+                if matches!((lk, rk), (Scalar, Quaternion) | (Quaternion, Scalar)) {
+                    return Ok(lift(l).add(&lift(r), sign));
+                }
+                if lk != rk {
+                    return Err(format!("cannot add or subtract a {lk:?} and a {rk:?}"));
+                }
+                Ok(l.add(&r, sign))
+            }
+            BinOp::Juxt | BinOp::Star | BinOp::Compose => match (lk, rk) {
+                (Quaternion, Quaternion) => Ok(hamilton(&l, &r)),
+                _ if op == BinOp::Compose => Err(format!("∘ of a {lk:?} and a {rk:?}")),
+                (Scalar, _) => Ok(r.scale(&l)),
+                (_, Scalar) => Ok(l.scale(&r)),
+                _ => matmul(&l, &r).ok_or(format!("no product of a {lk:?} and a {rk:?}")),
+            },
+            BinOp::Dot if (lk, rk) == (Vector, Vector) => Ok(dot(&l, &r)),
+            BinOp::Cross if (lk, rk) == (Vector, Vector) => Ok(cross(&l, &r)),
+            BinOp::Dot | BinOp::Cross => Err(format!("{} of a {lk:?} and a {rk:?}", op.symbol())),
+            BinOp::Div => {
+                if rk != Scalar || lk == Row {
+                    return Err(format!("cannot divide a {lk:?} by a {rk:?}"));
+                }
+                self.divisor(r.num[0].clone());
+                let num = l.num.iter().map(|p| p.mul(&r.den)).collect();
+                Ok(Val { kind: lk, num, den: l.den.mul(&r.num[0]) })
+            }
+        }
+    }
+
+    /// `x⁻¹` of a scalar (`d/n`) or a quaternion (`q̄·d / |q|²`), recording the divisor.
+    fn inverse(&mut self, v: &Val) -> R<Val> {
+        match v.kind {
+            Kind::Scalar => {
+                self.divisor(v.num[0].clone());
+                Ok(Val { kind: Kind::Scalar, num: vec![v.den.clone()], den: v.num[0].clone() })
+            }
+            Kind::Quaternion => {
+                let n2 = v.norm2().num.remove(0);
+                self.divisor(n2.clone());
+                let num = v.conj().num.iter().map(|p| p.mul(&v.den)).collect();
+                Ok(Val { kind: Kind::Quaternion, num, den: n2 })
+            }
+            k => Err(format!("no inverse of a {k:?}")),
+        }
+    }
+
+    fn pow(&mut self, base: &Expr, exp: i64) -> R<Val> {
+        if exp.unsigned_abs() > 64 {
+            return Err(format!("exponent {exp} is too large"));
+        }
+        if let ExprKind::Abs(inner) = &base.kind {
+            if exp < 0 || exp % 2 != 0 {
+                return Err("a norm needs an even, non-negative power".into());
+            }
+            let v = self.expr(inner)?;
+            if v.kind == Kind::Matrix {
+                return Err("|…| of a matrix".into());
+            }
+            return Ok(power(&v.norm2(), (exp / 2) as u32));
+        }
+        let v = self.expr(base)?;
+        if !matches!(v.kind, Kind::Scalar | Kind::Quaternion | Kind::Matrix) {
+            return Err(format!("no power of a {:?}", v.kind));
+        }
+        if exp >= 0 {
+            return Ok(power(&v, exp as u32));
+        }
+        let inv = self.inverse(&v)?;
+        Ok(power(&inv, exp.unsigned_abs() as u32))
+    }
+
+    fn call(&mut self, func: &str, args: &[Expr]) -> R<Val> {
+        let Some(&(_, arity)) = FUNCTIONS.iter().find(|f| f.0 == func) else {
+            return Err(format!("unknown function `{func}`"));
+        };
+        if args.len() != arity {
+            return Err(format!("`{func}` takes {arity} arguments, not {}", args.len()));
+        }
+        let vals = args.iter().map(|a| self.expr(a)).collect::<R<Vec<_>>>()?;
+        use Kind::*;
+        let kinds: Vec<Kind> = vals.iter().map(|v| v.kind).collect();
+        let a = &vals[0];
+        Ok(match (func, kinds.as_slice()) {
+            ("conj", [Quaternion]) => a.conj(),
+            ("vec", [Quaternion]) => a.with(Vector, a.num[1..].to_vec()),
+            ("scalar", [Quaternion]) => a.with(Scalar, vec![a.num[0].clone()]),
+            ("dot", [Vector, Vector]) => dot(a, &vals[1]),
+            ("cross", [Vector, Vector]) => cross(a, &vals[1]),
+            ("skew", [Vector]) => {
+                let (x, y, z, o) = (&a.num[0], &a.num[1], &a.num[2], NPoly::zero());
+                a.with(
+                    Matrix,
+                    vec![o.clone(), z.neg(), y.clone(), z.clone(), o.clone(), x.neg(), y.neg(), x.clone(), o],
+                )
+            }
+            ("transpose", [Matrix | Vector | Row]) => a.transpose(),
+            ("norm2", [Scalar | Vector | Quaternion | Row]) => a.norm2(),
+            ("inv", [Scalar | Quaternion]) => self.inverse(a)?,
+            ("outer", [Vector, Vector]) => matmul(a, &vals[1].transpose()).ok_or("outer product")?,
+            ("trace", [Matrix]) => a.with(Scalar, vec![a.num[0].add(&a.num[4]).add(&a.num[8])]),
+            ("det", [Matrix]) => det(a),
+            _ => return Err(format!("`{func}` does not take {kinds:?}")),
+        })
+    }
+}
+
+/// A non-negative power of a scalar, quaternion or matrix by repeated products.
+fn power(v: &Val, e: u32) -> Val {
+    let mut acc = match v.kind {
+        Kind::Scalar => Val::scalar(NPoly::one()),
+        Kind::Quaternion => Val::unit(0),
+        _ => Val::identity(),
+    };
+    for _ in 0..e {
+        acc = match v.kind {
+            Kind::Scalar => acc.scale(v),
+            Kind::Quaternion => hamilton(&acc, v),
+            _ => matmul(&acc, v).expect("3×3 times 3×3"),
+        };
+    }
+    acc
+}
+
+fn grouped(g: &Group, vals: &[Val]) -> R<Val> {
+    match g {
+        Group::Leaf(i) => Ok(vals[*i].clone()),
+        Group::Pair(a, b) => {
+            let (a, b) = (grouped(a, vals)?, grouped(b, vals)?);
+            if (a.kind, b.kind) != (Kind::Vector, Kind::Vector) {
+                return Err(format!("× of a {:?} and a {:?}", a.kind, b.kind));
+            }
+            Ok(cross(&a, &b))
+        }
+    }
+}
+
+/// Concatenates the entries of scalar and vector parts over one common denominator: the product
+/// of their distinct denominators, each part multiplied by the others'.
+fn assemble(kind: Kind, parts: &[Val]) -> Val {
+    let mut distinct: Vec<&NPoly> = Vec::new();
+    for p in parts {
+        if !distinct.contains(&&p.den) {
+            distinct.push(&p.den);
+        }
+    }
+    let product = |skip: Option<&NPoly>| {
+        distinct.iter().filter(|d| Some(**d) != skip).fold(NPoly::one(), |acc, d| acc.mul(d))
+    };
+    let mut num = Vec::with_capacity(kind.len());
+    for p in parts {
+        let cof = product(Some(&p.den));
+        num.extend(p.num.iter().map(|n| n.mul(&cof)));
+    }
+    Val { kind, num, den: product(None) }
+}
