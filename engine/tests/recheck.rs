@@ -4,7 +4,7 @@
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use versor_engine::Limits;
-use versor_engine::recheck::oracle::Division;
+use versor_engine::recheck::oracle::{Division, Groebner};
 use versor_engine::recheck::{
     Certificate, Claimed, Context, Fact, IdealCertificate, NPoly, Oracle, rabinowitsch_name,
 };
@@ -345,4 +345,20 @@ fn certificates_serialise_as_strings() {
     )
     .unwrap();
     assert!(serde_json::to_string(&point).unwrap().contains("1/3"));
+}
+
+#[test]
+fn the_groebner_oracle_finds_what_division_cannot() {
+    // y² − x = x·(x y − 1) − y·(x² − y): not a division by the generators in any of the orders.
+    let src = "symbols x y\n(G.1) assume x² = y\n(G.2) assume x y = 1\n(G.3) y² = x\n";
+    let (file, ctx) = setup(src);
+    let s = stmt_of(&file, "G.3");
+    let claimed = under(&["G.1", "G.2"]);
+    let err = ctx.check_link(s, 0, &[], &claimed, &mut Division::default()).unwrap_err();
+    assert!(err.contains("no certificate"), "{err}");
+    let cert = ctx.check_link(s, 0, &[], &claimed, &mut Groebner::default()).expect("Buchberger");
+    let Certificate::Ideal { entries, .. } = cert else { panic!() };
+    assert_eq!(entries.len(), 1);
+    // Under one of them only, there is no certificate.
+    assert!(ctx.check_link(s, 0, &[], &under(&["G.2"]), &mut Groebner::default()).is_err());
 }

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use versor_engine::check::Verdict;
 use versor_engine::lower;
-use versor_engine::recheck::oracle::Division;
+use versor_engine::recheck::oracle::{Division, Groebner};
 use versor_engine::recheck::{Claimed, Context};
 use versor_engine::syntax::ast;
 use versor_engine::{Limits, replay};
@@ -61,7 +61,7 @@ fn recheck_file(name: &str, source: &str) -> usize {
                     Verdict::Undecided(_) => continue,
                 };
                 let at = format!("{name} ({:?}) link {w} reading {picks:?}: {claimed:?}", item.label);
-                ctx.check_link(i, w, &picks, &claimed, &mut Division::default())
+                ctx.check_link(i, w, &picks, &claimed, &mut Groebner::default())
                     .unwrap_or_else(|e| panic!("{at}: refused: {e}"));
                 confirmed += 1;
                 // And the opposite verdict is refused.

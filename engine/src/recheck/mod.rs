@@ -214,7 +214,7 @@ impl Context {
         match &s.kind {
             ast::StmtKind::Let { chain, .. } => {
                 let mut ev = Eval::new(self, None);
-                let value = ev.expr(&chain[0])?;
+                let value = ev.expr(chain.first().ok_or("a `let` without a value")?)?;
                 Ok(Evaluated { value, divisors: ev.divisors })
             }
             ast::StmtKind::LetSuchThat { name, lhs, rhs } => self.such_that(&name.name, lhs, rhs),
