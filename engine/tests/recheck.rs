@@ -362,3 +362,34 @@ fn the_groebner_oracle_finds_what_division_cannot() {
     // Under one of them only, there is no certificate.
     assert!(ctx.check_link(s, 0, &[], &under(&["G.2"]), &mut Groebner::default()).is_err());
 }
+
+#[test]
+fn every_coefficient_mutant_of_a38_is_refused() {
+    let at = ANNEX.find("(A.38) R = [").expect("(A.38)");
+    let end = at + ANNEX[at..].find(']').expect("end of the matrix");
+    let mut mutants = 0;
+    for (k, ch) in ANNEX[at..end].char_indices().filter(|(k, _)| *k > "(A.38) R = [".len()) {
+        let Some(swap) = (match ch {
+            '2' => Some("3"),
+            '+' => Some("-"),
+            '−' => Some("+"),
+            _ => None,
+        }) else {
+            continue;
+        };
+        let pos = at + k;
+        let src = format!("{}{swap}{}", &ANNEX[..pos], &ANNEX[pos + ch.len_utf8()..]);
+        let (file, diags) = parse(&src, &Limits::default());
+        if !diags.is_empty() {
+            continue;
+        }
+        let ctx = Context::new(&file, &src).unwrap();
+        let s = stmt_of(&file, "A.38");
+        for claimed in [Claimed::Holds, under(&["A.4"]), under(&["A.4", "A.7"])] {
+            let got = ctx.check_link(s, 0, &[], &claimed, &mut Groebner::default());
+            assert!(got.is_err(), "mutant at byte {pos} ({ch} → {swap}) accepted as {claimed:?}");
+        }
+        mutants += 1;
+    }
+    assert!(mutants >= 20, "{mutants} mutants");
+}

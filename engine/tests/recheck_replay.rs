@@ -8,7 +8,7 @@ use versor_engine::lower;
 use versor_engine::recheck::oracle::{Division, Groebner};
 use versor_engine::recheck::{Claimed, Context};
 use versor_engine::syntax::ast;
-use versor_engine::{Limits, replay};
+use versor_engine::{Limits, Replay, replay};
 
 /// The expressions of the links the engine checked for statement `s`.
 fn chain(s: &ast::Stmt) -> Option<&[ast::Expr]> {
@@ -19,14 +19,15 @@ fn chain(s: &ast::Stmt) -> Option<&[ast::Expr]> {
     }
 }
 
-/// Re-checks every link and reading of a file; returns how many verdicts were confirmed.
-fn recheck_file(name: &str, source: &str) -> usize {
-    let r = replay(name, source, &Limits::default());
-    let ctx = Context::new(&r.file, &r.source).expect("context");
-    let mut confirmed = 0;
+/// One verdict of the engine: statement, link, groupings, verdict (undecided ones are left out).
+type Job = (usize, usize, Vec<usize>, Claimed);
+
+/// Every verdict of a replay, reading by reading (readings in the engine's mixed-radix order).
+fn verdicts(r: &Replay) -> Vec<Job> {
+    let mut out = Vec::new();
     for (i, item) in r.items.iter().enumerate() {
         let Some(exprs) = chain(&r.file.stmts[i]) else { continue };
-        assert_eq!(item.links.len(), exprs.len() - 1, "{name} ({:?}): every link was checked", item.label);
+        assert_eq!(item.links.len(), exprs.len() - 1, "({:?}): every link was checked", item.label);
         for (w, link) in item.links.iter().enumerate() {
             let mut lens = Vec::new();
             lower::chains(&exprs[w], &mut lens);
@@ -60,50 +61,50 @@ fn recheck_file(name: &str, source: &str) -> usize {
                     },
                     Verdict::Undecided(_) => continue,
                 };
-                let at = format!("{name} ({:?}) link {w} reading {picks:?}: {claimed:?}", item.label);
-                ctx.check_link(i, w, &picks, &claimed, &mut Groebner::default())
-                    .unwrap_or_else(|e| panic!("{at}: refused: {e}"));
-                confirmed += 1;
-                // And the opposite verdict is refused.
-                if matches!(claimed, Claimed::Holds | Claimed::HoldsUnder(_)) {
-                    let other = Claimed::Fails { entry: 0, point: Vec::new() };
-                    assert!(ctx.check_link(i, w, &picks, &other, &mut Division::default()).is_err(), "{at}");
-                }
-                if matches!(claimed, Claimed::HoldsUnder(_) | Claimed::Fails { .. }) {
-                    assert!(
-                        ctx.check_link(i, w, &picks, &Claimed::Holds, &mut Division::default()).is_err(),
-                        "{at}"
-                    );
-                }
+                out.push((i, w, picks, claimed));
             }
         }
     }
-    confirmed
+    out
+}
+
+/// Re-checks every verdict of a file, and that the opposite verdicts are refused; returns how
+/// many verdicts were confirmed.
+fn recheck_file(name: &str, source: &str) -> usize {
+    let r = replay(name, source, &Limits::default());
+    let ctx = Context::new(&r.file, &r.source).expect("context");
+    let jobs = verdicts(&r);
+    for (i, w, picks, claimed) in &jobs {
+        let at = format!("{name} ({:?}) link {w} reading {picks:?}: {claimed:?}", r.items[*i].label);
+        ctx.check_link(*i, *w, picks, claimed, &mut Groebner::default())
+            .unwrap_or_else(|e| panic!("{at}: refused: {e}"));
+        if matches!(claimed, Claimed::Holds | Claimed::HoldsUnder(_)) {
+            let other = Claimed::Fails { entry: 0, point: Vec::new() };
+            assert!(ctx.check_link(*i, *w, picks, &other, &mut Division::default()).is_err(), "{at}");
+        }
+        if matches!(claimed, Claimed::HoldsUnder(_) | Claimed::Fails { .. }) {
+            assert!(
+                ctx.check_link(*i, *w, picks, &Claimed::Holds, &mut Division::default()).is_err(),
+                "{at}"
+            );
+        }
+    }
+    jobs.len()
 }
 
 #[test]
 fn every_annex_verdict_is_confirmed_independently() {
     let n = recheck_file("annex-a.versor", versor_engine::ANNEX_A);
     assert!(n >= 45, "{n} verdicts confirmed");
-    // Timing of the re-check alone (context and all links), after the engine's replay.
+    // The re-check alone (a fresh context, every verdict of every reading), after the replay.
     let r = replay("annex-a.versor", versor_engine::ANNEX_A, &Limits::default());
+    let jobs = verdicts(&r);
     let start = Instant::now();
     let ctx = Context::new(&r.file, &r.source).unwrap();
-    let mut count = 0;
-    for (i, item) in r.items.iter().enumerate() {
-        for (w, link) in item.links.iter().enumerate() {
-            if link.readings.is_empty() && link.chains.is_empty() {
-                let claimed = match &link.verdict {
-                    Verdict::Holds => Claimed::Holds,
-                    Verdict::HoldsUnder(l) => Claimed::HoldsUnder(l.clone()),
-                    _ => continue,
-                };
-                ctx.check_link(i, w, &[], &claimed, &mut Division::default()).unwrap();
-                count += 1;
-            }
-        }
+    for (i, w, picks, claimed) in &jobs {
+        ctx.check_link(*i, *w, picks, claimed, &mut Groebner::default()).unwrap();
     }
-    eprintln!("re-checked {count} unambiguous annex links in {:?}", start.elapsed());
+    eprintln!("re-checked {} annex verdicts in {:?}", jobs.len(), start.elapsed());
 }
 
 #[test]
