@@ -393,3 +393,53 @@ fn every_coefficient_mutant_of_a38_is_refused() {
     }
     assert!(mutants >= 20, "{mutants} mutants");
 }
+
+#[test]
+fn explosive_input_is_an_error_not_a_hang() {
+    let src =
+        "symbols a b c d e f\n(X.1) (a + b + c + d + e + f + 1)^64 = 0\n(X.2) (a + b)^2 = a^2 + 2a b + b^2\n";
+    let err = check(src, "X.1", 0, &[], Claimed::Holds).unwrap_err();
+    assert!(err.contains("too large"), "{err}");
+    check(src, "X.2", 0, &[], Claimed::Holds).expect("small powers are fine");
+}
+
+/// Every input the replay fuzzer kept: each link re-checked under each verdict kind, with no
+/// panic (errors are expected: most inputs are malformed).
+#[test]
+fn the_replay_corpus_never_panics_the_rechecker() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/replay");
+    let mut files: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    let mut links = 0;
+    for path in files {
+        let Ok(src) = String::from_utf8(std::fs::read(&path).unwrap()) else { continue };
+        let outcome = std::panic::catch_unwind(|| {
+            let (file, _) = parse(&src, &Limits::default());
+            let Ok(ctx) = Context::new(&file, &src) else { return 0 };
+            let labels: Vec<String> =
+                file.stmts.iter().filter_map(|s| Some(s.label.as_ref()?.text.clone())).collect();
+            let mut n = 0;
+            for (i, s) in file.stmts.iter().enumerate() {
+                let chain = match &s.kind {
+                    ast::StmtKind::Claim(c) | ast::StmtKind::Let { chain: c, .. } => c.len(),
+                    ast::StmtKind::Erratum(e) => match &e.reading.kind {
+                        ast::StmtKind::Claim(c) | ast::StmtKind::Let { chain: c, .. } => c.len(),
+                        _ => 0,
+                    },
+                    _ => 0,
+                };
+                for w in 0..chain.saturating_sub(1) {
+                    for picks in [vec![], vec![0], vec![1, 0]] {
+                        for claimed in [Claimed::Holds, Claimed::HoldsUnder(labels.clone()), fails(0, &[])] {
+                            let _ = ctx.check_link(i, w, &picks, &claimed, &mut Division { max_steps: 1000 });
+                        }
+                    }
+                    n += 1;
+                }
+            }
+            n
+        });
+        links += outcome.unwrap_or_else(|_| panic!("{} panicked the re-checker", path.display()));
+    }
+    assert!(links > 100, "{links} links");
+}

@@ -82,6 +82,16 @@ pub trait Names {
 
 type R<T> = Result<T, String>;
 
+/// The work one evaluation may do, in products of two entries' sizes (in terms): a bound, so
+/// that no input can make the re-check run for minutes (`(a + b + c)^64`); beyond it evaluation
+/// is an error. The whole annex needs a small fraction of it.
+pub const MAX_WORK: usize = 1 << 20;
+
+/// The largest entry of a value, in terms (at least 1).
+fn size(v: &Val) -> usize {
+    v.num.iter().chain([&v.den]).map(NPoly::len).max().unwrap_or(0).max(1)
+}
+
 impl Val {
     pub fn new(kind: Kind, num: Vec<NPoly>) -> Val {
         Val { kind, num, den: NPoly::one() }
@@ -309,11 +319,24 @@ pub struct Eval<'n> {
     picks: Option<&'n [usize]>,
     next_pick: usize,
     pub divisors: Vec<NPoly>,
+    /// What is left of [`MAX_WORK`].
+    work: usize,
 }
 
 impl<'n> Eval<'n> {
     pub fn new(names: &'n dyn Names, picks: Option<&'n [usize]>) -> Eval<'n> {
-        Eval { names, picks, next_pick: 0, divisors: Vec::new() }
+        Eval { names, picks, next_pick: 0, divisors: Vec::new(), work: MAX_WORK }
+    }
+
+    /// Charges the product of `a` and `b` to the work left, refusing it beyond [`MAX_WORK`].
+    fn guard(&mut self, a: &Val, b: &Val) -> R<()> {
+        let cost = size(a).saturating_mul(size(b));
+        self.work = self.work.checked_sub(cost).ok_or(format!(
+            "too large to expand: this needs more than {MAX_WORK} term products ({} × {} terms here)",
+            size(a),
+            size(b)
+        ))?;
+        Ok(())
     }
 
     fn divisor(&mut self, d: NPoly) {
@@ -438,6 +461,7 @@ impl<'n> Eval<'n> {
     fn binary(&mut self, op: BinOp, l: Val, r: Val) -> R<Val> {
         use Kind::*;
         let (lk, rk) = (l.kind, r.kind);
+        self.guard(&l, &r)?;
         match op {
             BinOp::Add | BinOp::Sub => {
                 let sign = if op == BinOp::Add { 1 } else { -1 };
@@ -480,6 +504,7 @@ impl<'n> Eval<'n> {
                 Ok(Val { kind: Kind::Scalar, num: vec![v.den.clone()], den: v.num[0].clone() })
             }
             Kind::Quaternion => {
+                self.guard(v, v)?;
                 let n2 = v.norm2().num.remove(0);
                 self.divisor(n2.clone());
                 let num = v.conj().num.iter().map(|p| p.mul(&v.den)).collect();
@@ -501,17 +526,36 @@ impl<'n> Eval<'n> {
             if v.kind == Kind::Matrix {
                 return Err("|…| of a matrix".into());
             }
-            return Ok(power(&v.norm2(), (exp / 2) as u32));
+            self.guard(&v, &v)?;
+            return self.power(&v.norm2(), (exp / 2) as u32);
         }
         let v = self.expr(base)?;
         if !matches!(v.kind, Kind::Scalar | Kind::Quaternion | Kind::Matrix) {
             return Err(format!("no power of a {:?}", v.kind));
         }
         if exp >= 0 {
-            return Ok(power(&v, exp as u32));
+            return self.power(&v, exp as u32);
         }
         let inv = self.inverse(&v)?;
-        Ok(power(&inv, exp.unsigned_abs() as u32))
+        self.power(&inv, exp.unsigned_abs() as u32)
+    }
+
+    /// A non-negative power of a scalar, quaternion or matrix by repeated products.
+    fn power(&mut self, v: &Val, e: u32) -> R<Val> {
+        let mut acc = match v.kind {
+            Kind::Scalar => Val::scalar(NPoly::one()),
+            Kind::Quaternion => Val::unit(0),
+            _ => Val::identity(),
+        };
+        for _ in 0..e {
+            self.guard(&acc, v)?;
+            acc = match v.kind {
+                Kind::Scalar => acc.scale(v),
+                Kind::Quaternion => hamilton(&acc, v),
+                _ => matmul(&acc, v).ok_or("a power of a matrix")?,
+            };
+        }
+        Ok(acc)
     }
 
     fn call(&mut self, func: &str, args: &[Expr]) -> R<Val> {
@@ -525,6 +569,11 @@ impl<'n> Eval<'n> {
         use Kind::*;
         let kinds: Vec<Kind> = vals.iter().map(|v| v.kind).collect();
         let a = &vals[0];
+        let b = vals.get(1).unwrap_or(a);
+        self.guard(a, b)?;
+        if func == "det" {
+            self.guard(&a.norm2(), a)?;
+        }
         Ok(match (func, kinds.as_slice()) {
             ("conj", [Quaternion]) => a.conj(),
             ("vec", [Quaternion]) => a.with(Vector, a.num[1..].to_vec()),
@@ -547,23 +596,6 @@ impl<'n> Eval<'n> {
             _ => return Err(format!("`{func}` does not take {kinds:?}")),
         })
     }
-}
-
-/// A non-negative power of a scalar, quaternion or matrix by repeated products.
-fn power(v: &Val, e: u32) -> Val {
-    let mut acc = match v.kind {
-        Kind::Scalar => Val::scalar(NPoly::one()),
-        Kind::Quaternion => Val::unit(0),
-        _ => Val::identity(),
-    };
-    for _ in 0..e {
-        acc = match v.kind {
-            Kind::Scalar => acc.scale(v),
-            Kind::Quaternion => hamilton(&acc, v),
-            _ => matmul(&acc, v).expect("3×3 times 3×3"),
-        };
-    }
-    acc
 }
 
 fn grouped(g: &Group, vals: &[Val]) -> R<Val> {
