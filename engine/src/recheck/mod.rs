@@ -18,6 +18,7 @@ mod cert;
 pub mod eval;
 pub mod npoly;
 pub mod oracle;
+pub mod val;
 
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
