@@ -165,10 +165,20 @@ impl NPoly {
         if c.is_zero() {
             return NPoly::zero();
         }
+        if c.is_one() {
+            return self.clone();
+        }
         NPoly { terms: self.terms.iter().map(|(m, k)| (m.clone(), k * c)).collect() }
     }
 
     pub fn mul(&self, other: &NPoly) -> NPoly {
+        // A constant factor (most denominators are 1) only scales.
+        if let Some(c) = other.as_constant() {
+            return self.scale(&c);
+        }
+        if let Some(c) = self.as_constant() {
+            return other.scale(&c);
+        }
         let mut out = NPoly::zero();
         for (ma, ca) in &self.terms {
             for (mb, cb) in &other.terms {
