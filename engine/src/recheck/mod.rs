@@ -14,7 +14,7 @@
 //! - *fails*: a point where every hypothesis in force holds (its divisors nonzero), every divisor
 //!   of the claim is nonzero, and the two sides of the entry differ, all evaluated exactly.
 
-mod cert;
+pub mod cert;
 pub mod eval;
 pub mod npoly;
 pub mod oracle;
