@@ -307,7 +307,9 @@ fn let_such_that_is_the_coefficient_matrix() {
     check(src, "M.3", 0, &[], Claimed::Holds).expect("applied");
     check(src, "M.4", 0, &[], Claimed::Holds).expect("det M = 1");
     check(src, "M.5", 0, &[], fails(0, &[])).expect("trace M = 2");
-    for lhs in ["⟨a² b c⟩", "⟨a b c+1⟩", "⟨a b c⟩ / a"] {
+    // Not linear: a square, a constant term, a denominator in 𝐯 (the engine accepts this one);
+    // an unbracketed chain, which the engine silently reads left-nested in a `such that`.
+    for lhs in ["⟨a² b c⟩", "⟨a b c+1⟩", "⟨a b c⟩ / a", "⟨1 2 3⟩ × ⟨3 2 1⟩ × 𝐯"] {
         let bad = format!("symbols a b c\nlet 𝐯 = ⟨a b c⟩\nlet M such that {lhs} = M 𝐯\n(M.2) M = I\n");
         assert!(check(&bad, "M.2", 0, &[], Claimed::Holds).is_err(), "{lhs}");
     }
