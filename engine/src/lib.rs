@@ -18,6 +18,7 @@ pub mod syntax;
 
 pub use diag::{Diagnostic, Severity, Span};
 pub use limits::Limits;
+pub mod certify;
 pub mod check;
 pub mod lower;
 pub mod recheck;

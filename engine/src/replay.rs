@@ -79,6 +79,9 @@ pub struct Link {
     pub picks: Vec<Vec<usize>>,
     /// Some *holds under* needed the real argument of a vanishing sum of squares.
     pub over_reals: bool,
+    /// The independent checker's certificate for each reading's verdict (in the order of
+    /// `picks`), `None` for an undecided one ([`crate::certify`]).
+    pub certificates: Vec<Option<crate::recheck::Certificate>>,
     /// Denominators the claim divides by, which must not vanish (`|q|² ≠ 0`).
     pub side_conditions: Vec<String>,
     /// The values compared (first reading): what the docs show as the expanded entries.
@@ -290,7 +293,10 @@ pub fn replay_focused(file_name: &str, source: &str, limits: &Limits, focus: Opt
         let item = r.statement(stmt);
         r.items.push(item);
     }
-    r.finish(file_name, file)
+    let mut replay = r.finish(file_name, file);
+    // Every verdict is re-checked independently before anyone reads it.
+    crate::certify::certify(&mut replay);
+    replay
 }
 
 struct Replayer<'s> {
@@ -1068,6 +1074,7 @@ impl<'s> Replayer<'s> {
                     readings: Vec::new(),
                     picks: vec![picks],
                     over_reals: false,
+                    certificates: Vec::new(),
                     side_conditions: Vec::new(),
                     values: None,
                     nodes: Some((l_id, r_id)),
@@ -1154,6 +1161,7 @@ impl<'s> Replayer<'s> {
             readings,
             picks: reading_picks,
             over_reals,
+            certificates: Vec::new(),
             side_conditions,
             values: first_values,
             nodes: first_nodes,

@@ -1,0 +1,232 @@
+//! Verdicts → certificates: every verdict of a replay is re-checked by the independent checker
+//! ([`crate::recheck`], which shares no code with the engine), with the engine's own algebra as
+//! its untrusted oracle.
+//!
+//! ```text
+//! Replay ─▶ for each link and reading: Claimed ─▶ recheck::Context::check_link ─▶ Certificate
+//!                                                  (EngineOracle proposes cofactors; the
+//!                                                   checker multiplies them back itself)
+//! ```
+//!
+//! A verdict whose certificate does not re-check is never reported as a verdict: it becomes
+//! *undecided* with an internal error that says why. *Undecided* verdicts state nothing, so they
+//! need no certificate.
+
+use std::collections::HashMap;
+use std::rc::Rc;
+
+use crate::algebra::{Budget, GroebnerBasis, Monomial, Poly, Rational, Var, cofactor, sos};
+use crate::check::Verdict;
+use crate::diag::Diagnostic;
+use crate::recheck::{self, Certificate, Claimed, Fact, IdealCertificate, NPoly, Oracle};
+use crate::replay::Replay;
+
+/// Proposes ideal-membership certificates with the engine's Gröbner bases (cofactors tracked),
+/// adding the facts of the sum-of-squares argument where plain membership fails.
+pub struct EngineOracle {
+    pub max_steps: u64,
+}
+
+/// The variables of one question: names ↔ engine variables, in sorted name order (the
+/// Rabinowitsch names `⟨t:…⟩` sort after every letter, so they are the smallest variables).
+struct Vars {
+    names: Vec<Rc<str>>,
+    index: HashMap<Rc<str>, Var>,
+}
+
+impl Vars {
+    fn of(polys: &[&NPoly]) -> Option<Vars> {
+        let mut names: Vec<Rc<str>> = polys.iter().flat_map(|p| p.names()).collect();
+        names.sort();
+        names.dedup();
+        let index = names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| Some((n.clone(), Var(u16::try_from(i).ok()?))))
+            .collect::<Option<_>>()?;
+        Some(Vars { names, index })
+    }
+
+    fn to_poly(&self, p: &NPoly) -> Option<Poly> {
+        let mut terms = Vec::with_capacity(p.len());
+        for (m, c) in p.terms() {
+            let mut exps = vec![0u8; self.names.len()];
+            for (name, e) in m {
+                exps[self.index.get(name)?.0 as usize] = u8::try_from(*e).ok()?;
+            }
+            terms.push((Monomial::from_exps(&exps), Rational::from_big(c.clone())));
+        }
+        Some(Poly::from_terms(terms))
+    }
+
+    fn to_npoly(&self, p: &Poly) -> NPoly {
+        let mut out = NPoly::zero();
+        for (m, c) in p.terms() {
+            let factors: Vec<(&str, u32)> =
+                m.vars().map(|(v, e)| (&*self.names[v.0 as usize], u32::from(e))).collect();
+            out = out.add(&NPoly::term(c.to_big(), &factors));
+        }
+        out
+    }
+}
+
+impl Oracle for EngineOracle {
+    fn prove(&mut self, generators: &[NPoly], target: &NPoly) -> Option<IdealCertificate> {
+        let all: Vec<&NPoly> = generators.iter().chain([target]).collect();
+        let vars = Vars::of(&all)?;
+        let gens: Vec<Poly> = generators.iter().map(|g| vars.to_poly(g)).collect::<Option<_>>()?;
+        let t = vars.to_poly(target)?;
+        let mut budget = Budget::new(self.max_steps);
+        let back = |c: Vec<Poly>| c.iter().map(|p| vars.to_npoly(p)).collect::<Vec<_>>();
+        if let Some(c) = cofactor::express(&gens, &t, &mut budget).ok()? {
+            return Some(IdealCertificate { facts: Vec::new(), cofactors: back(c) });
+        }
+        // The real argument: a basis polynomial that is a sum of squares forces each square to
+        // vanish (at real points). Each round proves the sum of squares a combination of what
+        // is known, then adds its squares.
+        let mut basis = gens;
+        let mut facts = Vec::new();
+        for _ in 0..4 {
+            let gb = GroebnerBasis::new(&basis, &mut budget).ok()?;
+            let mut progressed = false;
+            for p in gb.polys() {
+                for cand in [p.clone(), p.neg()] {
+                    let Some(sq) = sos::decompose(&cand) else { continue };
+                    if !sq.constant.is_zero() || sq.squares.iter().all(|s| gb.contains(s)) {
+                        break;
+                    }
+                    let cof = cofactor::express(&basis, &cand, &mut budget).ok()??;
+                    facts.push(Fact::Combination { poly: vars.to_npoly(&cand), cofactors: back(cof) });
+                    let of = basis.len();
+                    basis.push(cand);
+                    facts.push(Fact::SumOfSquares {
+                        of,
+                        weights: sq.weights.iter().map(Rational::to_big).collect(),
+                        squares: sq.squares.iter().map(|s| vars.to_npoly(s)).collect(),
+                    });
+                    basis.extend(sq.squares);
+                    progressed = true;
+                    break;
+                }
+            }
+            if let Some(c) = cofactor::express(&basis, &t, &mut budget).ok()? {
+                return Some(IdealCertificate { facts, cofactors: back(c) });
+            }
+            if !progressed {
+                return None;
+            }
+        }
+        None
+    }
+}
+
+/// The oracle chain: the engine's, then the checker's own small ones.
+struct Oracles {
+    engine: EngineOracle,
+}
+
+impl Oracle for Oracles {
+    fn prove(&mut self, generators: &[NPoly], target: &NPoly) -> Option<IdealCertificate> {
+        self.engine.prove(generators, target).or_else(|| recheck::oracle::Groebner::default().prove(generators, target))
+    }
+}
+
+/// What the re-check of one verdict gave.
+pub type Checked = Result<Certificate, String>;
+
+fn claimed(r: &Replay, v: &Verdict) -> Option<Claimed> {
+    Some(match v {
+        Verdict::Holds => Claimed::Holds,
+        Verdict::HoldsUnder(labels) => Claimed::HoldsUnder(labels.clone()),
+        Verdict::Fails(f) => Claimed::Fails {
+            entry: f.entry_index,
+            point: f.point.iter().map(|(v, x)| (r.var_name(*v).to_string(), x.to_big())).collect::<Vec<_>>(),
+        },
+        Verdict::Undecided(_) => return None,
+    })
+}
+
+/// The message of a verdict the checker refused.
+pub const REFUSED: &str = "internal error: the independent re-check refused this verdict";
+
+/// Re-checks every verdict of `r` (each reading of each link) and records its certificate on
+/// the link; a verdict that does not re-check becomes *undecided* with an `internal` error.
+pub fn certify(r: &mut Replay) {
+    let ctx = match recheck::Context::new(&r.file, &r.source) {
+        Ok(c) => Some(c),
+        Err(why) => {
+            refuse_all(r, &why);
+            None
+        }
+    };
+    let Some(ctx) = ctx else { return };
+    let mut oracle = Oracles { engine: EngineOracle { max_steps: r.limits().max_groebner_steps } };
+    let mut refused: Vec<Diagnostic> = Vec::new();
+    for i in 0..r.items.len() {
+        for k in 0..r.items[i].links.len() {
+            let link = &r.items[i].links[k];
+            let verdicts: Vec<Verdict> = if link.readings.is_empty() {
+                vec![link.verdict.clone()]
+            } else {
+                link.readings.iter().map(|(_, v)| v.clone()).collect()
+            };
+            let mut certs = Vec::with_capacity(verdicts.len());
+            let mut new_verdicts = Vec::with_capacity(verdicts.len());
+            for (n, v) in verdicts.into_iter().enumerate() {
+                let link = &r.items[i].links[k];
+                let Some(c) = claimed(r, &v) else {
+                    certs.push(None);
+                    new_verdicts.push(v);
+                    continue;
+                };
+                let picks = link.picks.get(n).cloned().unwrap_or_default();
+                match ctx.check_link(i, link.window, &picks, &c, &mut oracle) {
+                    Ok(cert) => {
+                        certs.push(Some(cert));
+                        new_verdicts.push(v);
+                    }
+                    Err(why) => {
+                        let span = link.lhs_span.to(link.rhs_span);
+                        refused.push(
+                            Diagnostic::error("internal", span, format!("{REFUSED}: {why}"))
+                                .with_label("not reported as a verdict")
+                                .with_note("please report this: the engine and its independent checker disagree"),
+                        );
+                        certs.push(None);
+                        new_verdicts.push(Verdict::Undecided(format!("{REFUSED}: {why}")));
+                    }
+                }
+            }
+            let link = &mut r.items[i].links[k];
+            if link.readings.is_empty() {
+                link.verdict = new_verdicts[0].clone();
+            } else {
+                for ((_, v), nv) in link.readings.iter_mut().zip(&new_verdicts) {
+                    *v = nv.clone();
+                }
+                link.verdict =
+                    new_verdicts.iter().max_by_key(|v| v.severity()).cloned().unwrap_or(Verdict::Holds);
+            }
+            link.certificates = certs;
+        }
+    }
+    r.diagnostics.extend(refused);
+    r.diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
+}
+
+fn refuse_all(r: &mut Replay, why: &str) {
+    let mut refused = Vec::new();
+    for item in &mut r.items {
+        for link in &mut item.links {
+            if !matches!(link.verdict, Verdict::Undecided(_)) {
+                refused.push(Diagnostic::error(
+                    "internal",
+                    link.lhs_span.to(link.rhs_span),
+                    format!("{REFUSED}: {why}"),
+                ));
+                link.verdict = Verdict::Undecided(format!("{REFUSED}: {why}"));
+            }
+        }
+    }
+    r.diagnostics.extend(refused);
+}
