@@ -4,3 +4,4 @@ pub mod build;
 pub mod emit;
 pub mod slp;
 pub mod structural;
+pub mod verify;

@@ -18,15 +18,16 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use super::{
-    Claim, Errs, Input, Kernel, KernelArgs, KernelError, Signature, bindings, find_claim, function_item,
-    input_doc, scalar_kind, signature, verify_outputs,
-};
+use super::claim::{self, Claim};
+use super::docs::{input_doc, stated};
+use super::signature::{self, Input, Signature, bindings, scalar_kind};
+use super::{Errs, Kernel, KernelArgs, KernelError, function_item};
 use crate::algebra::{Poly, PolyStyle, Rational, Var};
 use crate::check::show;
 use crate::codegen::build;
 use crate::codegen::emit::{self, Scalar};
 use crate::codegen::slp::OpCount;
+use crate::codegen::verify::outputs as verify_outputs;
 use crate::replay::Replay;
 use crate::report::{paren_labels, verdict_word};
 use crate::value::Shape;
@@ -104,7 +105,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
     let mut branches: Vec<Branch> = Vec::new();
     let mut q_vars: Option<[Var; 4]> = None;
     for lit in ctx.lits {
-        let claim = find_claim(r, lit, ctx.name, errs)?;
+        let claim = claim::find(r, lit, ctx.name, errs)?;
         let label = &claim.label;
         let names = |q: &[Var]| q.iter().map(|v| r.var_name(*v)).collect::<Vec<_>>().join(", ");
         let Some((k, q)) = pivot_of(&claim.lhs) else {
@@ -163,7 +164,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
     // The signature: parameters that provide every symbol of the right sides; a `[T; 4]` result.
     let func = ctx.func;
     let sig = &func.sig;
-    let Signature { inputs, element, ret } = signature(r, func, ctx.name, errs)?;
+    let Signature { inputs, element, ret } = signature::read(r, func, ctx.name, errs)?;
     let input_vars: Vec<Var> = inputs.iter().flat_map(|i| i.vars.clone()).collect();
     for b in &branches {
         if let Some(v) = b.rhs.iter().flat_map(|p| p.vars()).find(|v| !input_vars.contains(v)) {
@@ -177,7 +178,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
             ));
         }
     }
-    let ret_ok = matches!(super::array_of(&ret), Some((Some(4), e)) if super::array_of(&e).is_some_and(|(n, _)| n.is_none()));
+    let ret_ok = matches!(signature::array_of(&ret), Some((Some(4), e)) if signature::array_of(&e).is_some_and(|(n, _)| n.is_none()));
     if !ret_ok {
         return Err(errs
             .on(&ret, "a pivoting kernel returns the quaternion: the return type is `[T; 4]`".to_string()));
@@ -416,17 +417,7 @@ fn doc_lines(f: &Docs) -> Vec<String> {
         f.total
     ));
     if !f.hypotheses.is_empty() {
-        let stated: Vec<String> = f
-            .hypotheses
-            .iter()
-            .filter_map(|l| r.hypotheses().iter().find(|h| &h.label == l))
-            .map(|h| {
-                let text = r.text(h.span);
-                let text = text.strip_prefix(&format!("({})", h.label)).unwrap_or(text).trim();
-                format!("({}) `{}`", h.label, text.strip_prefix("assume").unwrap_or(text).trim())
-            })
-            .collect();
-        d.push(format!(" The result is {q} (or its negative) where {} hold.", stated.join(" and ")));
+        d.push(format!(" The result is {q} (or its negative) where {} hold.", stated(r, f.hypotheses)));
     }
     d.push(String::new());
     let least = f.total.checked_div(&Rational::new(4, 1).expect("4")).unwrap_or_else(|| f.total.clone());

@@ -1,0 +1,55 @@
+//! The exact re-check of a straight-line program: evaluated over exact rational functions of its
+//! inputs, each output must equal the entry it was built for. Nothing is emitted that fails it.
+
+use crate::algebra::{Poly, Var};
+use crate::codegen::slp::{NodeId, SNode, Slp};
+use crate::value::Value;
+
+/// Output `k` of the program must be `entries.num[k] / entries.den`; otherwise a message naming
+/// the first entry that differs.
+pub fn program(slp: &Slp, inputs: &[(Var, String)], entries: &Value) -> Result<(), String> {
+    outputs(slp, inputs, &entries.num, &entries.den).map_err(|k| {
+        format!("the generated program differs from the verified {}", entries.shape.entry_name(k))
+    })
+}
+
+/// Output `k` of the program must be `num[k] / den`; otherwise the first `k` that differs.
+pub fn outputs(slp: &Slp, inputs: &[(Var, String)], num: &[Poly], den: &Poly) -> Result<(), usize> {
+    if slp.outputs.len() != num.len() {
+        return Err(slp.outputs.len().min(num.len()));
+    }
+    let mut vals: Vec<(Poly, Poly)> = Vec::with_capacity(slp.nodes().len());
+    for n in slp.nodes() {
+        let get = |id: NodeId| vals[id.0 as usize].clone();
+        let v = match n {
+            SNode::Input(i) => (Poly::var(inputs[*i].0), Poly::one()),
+            SNode::Const(c) => (Poly::constant(c.clone()), Poly::one()),
+            SNode::Add(a, b) | SNode::Sub(a, b) => {
+                let ((an, ad), (bn, bd)) = (get(*a), get(*b));
+                let (an, bn, d) =
+                    if ad == bd { (an, bn, ad) } else { (an.mul(&bd), bn.mul(&ad), ad.mul(&bd)) };
+                (if matches!(n, SNode::Add(..)) { an.add(&bn) } else { an.sub(&bn) }, d)
+            }
+            SNode::Mul(a, b) => {
+                let ((an, ad), (bn, bd)) = (get(*a), get(*b));
+                (an.mul(&bn), ad.mul(&bd))
+            }
+            SNode::Div(a, b) => {
+                let ((an, ad), (bn, bd)) = (get(*a), get(*b));
+                (an.mul(&bd), ad.mul(&bn))
+            }
+            SNode::Neg(a) => {
+                let (an, ad) = get(*a);
+                (an.neg(), ad)
+            }
+        };
+        vals.push(v);
+    }
+    for (k, o) in slp.outputs.iter().enumerate() {
+        let (n, d) = &vals[o.0 as usize];
+        if n.mul(den) != num[k].mul(d) {
+            return Err(k);
+        }
+    }
+    Ok(())
+}
