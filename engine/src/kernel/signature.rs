@@ -86,7 +86,12 @@ pub(crate) fn read(
             }
         }
         let Some(vars) = r.symbols_of(&pname) else {
-            return Err(errs.at(pi.ident.span(), unknown_parameter(r, &pname, name)));
+            let len = match n {
+                ParamType::Scalar => 1,
+                ParamType::Array(k) => k,
+                ParamType::Rows => 9,
+            };
+            return Err(errs.at(pi.ident.span(), unknown_parameter(r, &pname, name, len)));
         };
         let shape = match vars.len() {
             1 => Shape::Scalar,
@@ -156,20 +161,25 @@ pub(crate) fn read(
 }
 
 /// The error for a parameter that names no object of distinct symbols: the closest names that
-/// do, or all of them when they are few.
-fn unknown_parameter(r: &mut Replay, pname: &str, file: &str) -> String {
+/// do (of `len` components first), and the file's objects when they are few.
+fn unknown_parameter(r: &mut Replay, pname: &str, file: &str, len: usize) -> String {
     let mut objects: Vec<(String, usize)> = Vec::new();
     for n in r.names() {
         if let Some(v) = r.symbols_of(&n).filter(|v| matches!(v.len(), 1 | 3 | 4 | 9)) {
             objects.push((emit::input_ident(&n).to_string(), v.len()));
         }
     }
-    let suggestion = did_you_mean(pname, objects.iter().map(|(n, _)| n.as_str()), ("`", "`"));
+    // Objects of the parameter's size first, then any.
+    let fitting = objects.iter().filter(|(_, k)| *k == len).map(|(n, _)| n.as_str());
+    let mut suggestion = did_you_mean(pname, fitting, ("`", "`"));
+    if suggestion.is_empty() {
+        suggestion = did_you_mean(pname, objects.iter().map(|(n, _)| n.as_str()), ("`", "`"));
+    }
     // Scalars are every symbol: list only the vectors, quaternions and matrices.
     let big: Vec<String> = objects.iter().filter(|(_, k)| *k > 1).map(|(n, _)| format!("`{n}`")).collect();
     let listed = match big.len() {
         0 => String::new(),
-        1..=12 => format!("; its vectors, quaternions and matrices are {}", big.join(", ")),
+        1..=12 => format!(" (its vectors, quaternions and matrices: {})", big.join(", ")),
         _ => String::new(),
     };
     format!(

@@ -26,18 +26,29 @@ pub(crate) fn distance(a: &str, b: &str) -> usize {
 }
 
 /// The candidates closest to `word` (at most a third of its length away, and at least one
-/// edit for short words), best first: ties keep the candidates' order.
+/// edit for short words), best first and at most three: among equally distant ones, those with
+/// the same letters (a swap) and then the same length come first, and then the candidates' order.
 pub(crate) fn closest<'c>(word: &str, candidates: impl IntoIterator<Item = &'c str>) -> Vec<&'c str> {
     let lower = word.to_lowercase();
+    let letters = |s: &str| {
+        let mut v: Vec<char> = s.chars().collect();
+        v.sort_unstable();
+        v
+    };
+    let mine = letters(&lower);
     let allowed = (word.chars().count() / 3).max(1);
-    let mut scored: Vec<(usize, &str)> = candidates
+    let mut scored: Vec<((usize, bool, usize), &str)> = candidates
         .into_iter()
-        .map(|c| (distance(&lower, &c.to_lowercase()), c))
-        .filter(|(d, _)| *d <= allowed)
+        .map(|c| {
+            let c_lower = c.to_lowercase();
+            let d = distance(&lower, &c_lower);
+            ((d, letters(&c_lower) != mine, c_lower.chars().count().abs_diff(lower.chars().count())), c)
+        })
+        .filter(|((d, _, _), _)| *d <= allowed)
         .collect();
-    scored.sort_by_key(|(d, _)| *d);
-    let best = scored.first().map(|(d, _)| *d);
-    scored.into_iter().filter(|(d, _)| Some(*d) == best).map(|(_, c)| c).collect()
+    scored.sort_by_key(|(k, _)| *k);
+    let best = scored.first().map(|((d, _, _), _)| *d);
+    scored.into_iter().filter(|((d, _, _), _)| Some(*d) == best).take(3).map(|(_, c)| c).collect()
 }
 
 /// `"; did you mean \"unit\"?"` (with `quote` around each candidate), or nothing.
@@ -73,7 +84,10 @@ mod tests {
         assert_eq!(closest("unti", forms), ["unit"]);
         assert_eq!(closest("homogenous", forms), ["homogeneous"]);
         assert_eq!(closest("orthonormal", forms), Vec::<&str>::new());
-        assert_eq!(did_you_mean("A.83", ["A.38", "A.8", "B.1"], ("(", ")")), "; did you mean (A.38) or (A.8)?");
+        assert_eq!(
+            did_you_mean("A.83", ["A.8", "A.13", "A.38", "B.1"], ("(", ")")),
+            "; did you mean (A.38) or (A.13) or (A.8)?"
+        );
         assert_eq!(
             did_you_mean("colum-major", ["row-major", "column-major"], ("\"", "\"")),
             "; did you mean \"column-major\"?"
