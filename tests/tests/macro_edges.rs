@@ -264,7 +264,7 @@ fn misspellings_get_suggestions() {
         error(r#"claim = "(A.38)", layout = "colum-major""#, "pub fn rot(q: [f64; 4]) -> [f64; 9];", None);
     assert!(e.contains("did you mean \"column-major\"?"), "{e}");
     let e = error(r#"claim = "(A.83)""#, ROT, None);
-    assert!(e.contains("did you mean (A.38) or") && e.contains("(its claims: (A.2), (A.3)"), "{e}");
+    assert!(e.contains("did you mean (A.38) or") && e.contains("its claims are (A.2), (A.3)"), "{e}");
     let e = error(r#"claim = "(A.38)""#, "pub fn rot(qq: [f64; 4]) -> [[f64; 3]; 3];", None);
     assert!(e.contains("did you mean `q`?"), "{e}");
     let e = error(r#"claim = "(A.38)", limits(max_kernel_op = 3)"#, ROT, None);

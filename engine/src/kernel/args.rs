@@ -125,7 +125,7 @@ impl Parse for KernelArgs {
                         return Err(syn::Error::new(
                             key.span(),
                             format!(
-                                "unknown argument `{name}`{}; the arguments are claim, branches, derivation, form, layout, real, real_ord, limits(…)",
+                                "unknown argument `{name}`; the arguments are claim, branches, derivation, form, layout, real, real_ord, limits(…){}",
                                 did_you_mean(&name, ARGUMENTS.iter().copied(), ("`", "`"))
                             ),
                         ));
@@ -195,7 +195,7 @@ pub(crate) fn read(args: TokenStream, item: TokenStream) -> syn::Result<Request>
             syn::Error::new(
                 f.span(),
                 format!(
-                    "unknown form \"{}\"{}; the forms are \"homogeneous\", \"unit\", \"normalised\" (or \"normalized\"), \"pivot\" and \"select\"",
+                    "unknown form \"{}\"; the forms are \"homogeneous\", \"unit\", \"normalised\" (or \"normalized\"), \"pivot\" and \"select\"{}",
                     f.value(),
                     did_you_mean(&f.value(), FORM_NAMES.iter().copied(), ("\"", "\""))
                 ),

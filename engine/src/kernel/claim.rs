@@ -65,12 +65,12 @@ pub(crate) fn find(r: &Replay, lit: &syn::LitStr, name: &str, errs: &Errs) -> Re
         let labels = claim_labels(r);
         let suggestion = did_you_mean(&label, labels.iter().map(String::as_str), ("(", ")"));
         let listed = if labels.is_empty() {
-            " (it has no labelled claims)".to_string()
+            "; it has no labelled claims".to_string()
         } else {
-            format!(" (its claims: {})", label_list(&labels, 40))
+            format!("; its claims are {}", label_list(&labels, 40))
         };
         return Err(
-            errs.at(lit.span(), format!("`{name}` has no claim labelled ({label}){suggestion}{listed}"))
+            errs.at(lit.span(), format!("`{name}` has no claim labelled ({label}){listed}{suggestion}"))
         );
     };
     let Some(link) = it.links.first() else {

@@ -58,9 +58,9 @@ pub(crate) fn derivation(
             return Err(syn::Error::new(
                 lit.span(),
                 format!(
-                    "no shipped derivation is named \"{value}\"{}; the shipped ones are {}",
-                    did_you_mean(short, SHIPPED.iter().map(|(n, _)| *n), ("\"versor:", "\"")),
-                    names.join(", ")
+                    "no shipped derivation is named \"{value}\"; the shipped ones are {}{}",
+                    names.join(", "),
+                    did_you_mean(short, SHIPPED.iter().map(|(n, _)| *n), ("\"versor:", "\""))
                 ),
             )
             .into());

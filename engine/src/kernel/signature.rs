@@ -179,11 +179,11 @@ fn unknown_parameter(r: &mut Replay, pname: &str, file: &str, len: usize) -> Str
     let big: Vec<String> = objects.iter().filter(|(_, k)| *k > 1).map(|(n, _)| format!("`{n}`")).collect();
     let listed = match big.len() {
         0 => String::new(),
-        1..=12 => format!(" (its vectors, quaternions and matrices: {})", big.join(", ")),
+        1..=12 => format!("; its vectors, quaternions and matrices are {}", big.join(", ")),
         _ => String::new(),
     };
     format!(
-        "`{pname}` is not an object of `{file}` made of distinct symbols (such as q = (q0, ⟨q1 q2 q3⟩)){suggestion}{listed}"
+        "`{pname}` is not an object of `{file}` made of distinct symbols (such as q = (q0, ⟨q1 q2 q3⟩)){listed}{suggestion}"
     )
 }
 
@@ -318,7 +318,7 @@ pub(crate) fn output_kind(
                 return Err((
                     l.span(),
                     format!(
-                        "unknown layout \"{v}\"{}; the layouts are \"row-major\" and \"column-major\"",
+                        "unknown layout \"{v}\"; the layouts are \"row-major\" and \"column-major\"{}",
                         did_you_mean(v, ["row-major", "column-major"], ("\"", "\""))
                     ),
                 ));
