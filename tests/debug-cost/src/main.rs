@@ -20,7 +20,10 @@ fn main() {
         let text = std::fs::read_to_string(core.join("src").join(f)).expect("core source");
         sources.push((f, text));
     }
-    println!("engine opt-level 0 (debug assertions: {}), best of {runs} runs", cfg!(debug_assertions));
+    println!(
+        "engine built by this crate's dev profile (opt-level 0 unless CARGO_PROFILE_DEV_OPT_LEVEL says otherwise; debug assertions: {}), best of {runs} runs",
+        cfg!(debug_assertions)
+    );
     println!("{:<34} {:>12} {:>12}", "kernel", "in sequence", "alone (cold)");
     let mut seq_total = 0.0;
     let mut cold_total = 0.0;
