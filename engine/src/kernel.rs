@@ -49,6 +49,9 @@ pub struct Kernel {
     pub derivation: String,
     /// Hypotheses the kernel's form relies on (labels).
     pub hypotheses: Vec<String>,
+    /// Per entry of the claim's value, a proven bound on the absolute rounding error in units of
+    /// u over inputs in [−1, 1] (`codegen::bound`); `None` when the program divides or pivots.
+    pub error_bounds: Option<Vec<f64>>,
 }
 
 /// The macro entry point: errors become `compile_error!` plus a fallback function.
@@ -171,6 +174,7 @@ pub fn generate(
     let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
     let (slp, written) = program(&r, &claim, &plan, &named, &limits, &func.sig, &errs)?;
     let ops = slp.op_count();
+    let error_bounds = crate::codegen::bound::absolute_error_in_u(&slp);
 
     let (locals, bind) = signature::bindings(&sig.inputs, &named);
     let body = emit::body(&slp, &locals, &scalar, &output);
@@ -183,6 +187,7 @@ pub fn generate(
         r: &r,
         output: &output,
         ops,
+        bounds: error_bounds.as_deref(),
         written,
     });
     let item = function_item(&func, &docs, source.track, quote!(#(#bind)* #body));
@@ -194,6 +199,7 @@ pub fn generate(
         claim: claim.label,
         derivation: source.name,
         hypotheses: plan.hypotheses,
+        error_bounds,
     })
 }
 

@@ -759,3 +759,74 @@ fn nalgebra_wrappers_are_relative_eq_to_nalgebra() {
         assert_relative_eq!(versor::rotation_homogeneous(&q), m * n2, epsilon = eps * n2, max_relative = eps);
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// The proven rounding-error bounds of the generated docs, against the measured errors
+
+/// The proven per-entry bounds (in units of u) of a kernel of `core/src/kernels.rs`.
+fn proven_bounds(name: &str) -> Vec<f64> {
+    let source = include_str!("../../core/src/kernels.rs");
+    let core = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../core");
+    versor_engine::kernel::kernels_in(source, Some(&core))
+        .unwrap()
+        .into_iter()
+        .map(|k| k.unwrap_or_else(|e| panic!("{}", e.error)))
+        .find(|k| k.name == name)
+        .and_then(|k| k.error_bounds)
+        .unwrap_or_else(|| panic!("{name} states a bound"))
+}
+
+/// Over random inputs in the box [−1, 1]⁴ and on the unit sphere, each entry's absolute error
+/// against the exact value of the kernel's polynomial is at most its proven bound times u.
+fn measured_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
+    let u = T::EPS / 2.0;
+    type MatrixKernel<T> = fn([T; 4]) -> [[T; 3]; 3];
+    let kernels: [(&str, MatrixKernel<T>, Form); 2] = [
+        ("rotation_unit", kernels::rotation_unit, Form::Unit),
+        ("rotation_homogeneous", kernels::rotation_homogeneous, Form::Homogeneous),
+    ];
+    for (name, kernel, form) in kernels {
+        let bound = proven_bounds(name);
+        let mut rng = Rng::new(seed);
+        let mut worst = 0.0f64;
+        for i in 0..N_RANDOM {
+            let q = if i % 2 == 0 {
+                cast::<T>(rng.unit_quat())
+            } else {
+                cast::<T>([
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                ])
+            };
+            let got = to_f64(kernel(q));
+            let want = exact(q.map(Into::into), form);
+            for r in 0..3 {
+                for c in 0..3 {
+                    let err = want[r][c].error(got[r][c]).abs() / u;
+                    let b = bound[3 * r + c];
+                    assert!(
+                        err <= b,
+                        "{} {name} entry ({}, {}): {err} u > the proven {b} u at {q:?}",
+                        T::NAME,
+                        r + 1,
+                        c + 1
+                    );
+                    worst = worst.max(err / b);
+                }
+            }
+        }
+        eprintln!("{} {name}: the measured error reaches {:.0}% of the proven bound", T::NAME, 100.0 * worst);
+    }
+}
+
+#[test]
+fn measured_errors_lie_within_the_proven_bounds_f64() {
+    measured_errors_lie_within_the_proven_bounds::<f64>(0xb0_0d);
+}
+
+#[test]
+fn measured_errors_lie_within_the_proven_bounds_f32() {
+    measured_errors_lie_within_the_proven_bounds::<f32>(0xb0_0e);
+}

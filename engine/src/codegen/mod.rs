@@ -1,5 +1,6 @@
 //! Verified polynomials → straight-line code → Rust tokens.
 
+pub mod bound;
 pub mod build;
 pub mod emit;
 pub mod slp;

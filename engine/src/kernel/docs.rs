@@ -58,6 +58,8 @@ pub(crate) struct DocFacts<'a> {
     pub r: &'a Replay,
     pub output: &'a Output,
     pub ops: OpCount,
+    /// Per entry, the proven bound on the absolute rounding error in units of u (no division).
+    pub bounds: Option<&'a [f64]>,
     /// The program follows the claim's left side as written rather than its expansion.
     pub written: bool,
 }
@@ -129,5 +131,22 @@ pub(crate) fn lines(f: &DocFacts) -> Vec<String> {
     d.push(format!(" Output: {layout}."));
     let how = if f.written { "evaluated as written in the claim" } else { "expanded and optimised" };
     d.push(format!(" Cost: {} ({how}).", f.ops));
+    d.push(rounding(f.bounds, p.entries.shape));
     d
+}
+
+/// The proven rounding-error bound, per entry in the claim's order (rows for a matrix).
+fn rounding(bounds: Option<&[f64]>, shape: Shape) -> String {
+    let Some(b) = bounds else {
+        return " Rounding: no bound is stated (the program divides, so its error over a box of inputs is unbounded near a zero divisor).".to_string();
+    };
+    let show = |x: &f64| format!("{x}");
+    let list = if shape == Shape::Matrix && b.len() == 9 {
+        b.chunks(3).map(|r| r.iter().map(show).collect::<Vec<_>>().join(", ")).collect::<Vec<_>>().join("; ")
+    } else {
+        b.iter().map(show).collect::<Vec<_>>().join(", ")
+    };
+    format!(
+        " Rounding (proven by forward error analysis of this program: each operation exact times (1 + δ), |δ| ≤ u, no underflow or overflow, higher-order terms included): for inputs with every entry in [−1, 1] (the unit sphere lies inside), the absolute error of each entry against this program evaluated exactly at the same inputs is at most [{list}] u, u = 2⁻²⁴ for f32 and 2⁻⁵³ for f64."
+    )
 }

@@ -367,6 +367,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         claim: labels.join(", "),
         derivation: ctx.name.to_string(),
         hypotheses,
+        error_bounds: None,
     })
 }
 
