@@ -13,8 +13,10 @@ use proc_macro::TokenStream;
 /// pub fn rotation_unit<T: versor::Real>(q: [T; 4]) -> [[T; 3]; 3];
 /// ```
 ///
-/// Arguments: `claim` (required), `derivation = "path"` (relative to the crate's Cargo.toml;
-/// default: the embedded Annex A), `form = "homogeneous" | "unit" | "normalised"`,
+/// Arguments: `claim` (required), `derivation = "path"` (relative to the crate's Cargo.toml) or
+/// `derivation = "versor:NAME"` for a shipped one (`annex-a`, the default, `shepperd`,
+/// `rotate-vector`, `axis-angle`, `euler-zyx`, `forms`, `facts`),
+/// `form = "homogeneous" | "unit" | "normalised"` (or `"normalized"`),
 /// `layout = "row-major" | "column-major"` for `[T; 9]` results, `real = path::Trait` for the
 /// constant-conversion trait of generic kernels, `limits(name = N, …)`.
 ///
@@ -29,6 +31,12 @@ use proc_macro::TokenStream;
 /// #[versor::kernel(derivation = "…/shepperd.versor", branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"])]
 /// pub fn quaternion_from_rotation<T: versor::RealOrd>(m: [[T; 3]; 3]) -> [T; 4];
 /// ```
+///
+/// The kernel promises only what was verified: `homogeneous` and `normalised` need a claim that
+/// holds with no hypothesis, `unit` one whose only hypothesis is the unit norm of the quaternion
+/// parameter; the generated documentation names the expression computed, the claim, the
+/// hypotheses, the divisors that must not vanish, the cost and, for programs without division,
+/// a proven rounding-error bound per entry.
 ///
 /// Parameters are scalars `T`, vectors `[T; 3]`, quaternions `[T; 4]` and matrices `[[T; 3]; 3]`
 /// (rows), each named as the derivation names the object; a lower-case name binds an upper-case
