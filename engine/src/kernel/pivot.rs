@@ -88,7 +88,9 @@ fn pivot_of(lhs: &crate::value::Value) -> Option<(usize, [Var; 4])> {
     distinct.then_some((*k, q))
 }
 
-pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelError> {
+/// The branches, sorted by pivot: four claims that hold, each with the left side 4 qk q for one
+/// quaternion q of symbols and a different k, and a polynomial right side.
+fn read_branches(ctx: &Context, r: &mut Replay) -> Result<(Vec<Branch>, [Var; 4]), KernelError> {
     let errs = ctx.errs;
     if ctx.lits.len() != 4 {
         let at = ctx.lits.get(4).map_or(ctx.key.span(), |l| l.span());
@@ -158,8 +160,29 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         let rhs: Vec<Poly> = rhs.num.iter().map(|p| p.scale(&inv)).collect();
         branches.push(Branch { lit: lit.clone(), claim, k, rhs });
     }
-    let q_vars = q_vars.unwrap_or([Var(0); 4]);
     branches.sort_by_key(|b| b.k);
+    Ok((branches, q_vars.unwrap_or([Var(0); 4])))
+}
+
+/// The pivots t_k = (rhs_k)_k must sum to a positive constant c, for every input: then the
+/// largest is at least c/4 > 0, and the root and the division are defined. That constant.
+fn pivot_total(ctx: &Context, r: &Replay, branches: &[Branch]) -> Result<Rational, KernelError> {
+    let sum = branches.iter().fold(Poly::zero(), |acc, b| acc.add(&b.rhs[b.k]));
+    match sum.as_constant() {
+        Some(c) if c.is_positive() => Ok(c),
+        _ => Err(ctx.errs.at(
+            ctx.key.span(),
+            format!(
+                "the pivots (the entry k of each branch's right side) sum to {}, not a positive constant, so the largest could be zero",
+                show(&sum, PolyStyle::Unicode, &r.vars)
+            ),
+        )),
+    }
+}
+
+pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelError> {
+    let errs = ctx.errs;
+    let (branches, q_vars) = read_branches(ctx, r)?;
 
     // The signature: parameters that provide every symbol of the right sides; a `[T; 4]` result.
     let func = ctx.func;
@@ -188,21 +211,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
     let scalar = scalar_kind(&element, sig, ctx.args.real.clone(), Some(real_ord.clone()))
         .map_err(|m| errs.on(&element, m))?;
 
-    // The pivots t_k = (rhs_k)_k must sum to a positive constant c, for every input: then the
-    // largest is at least c/4 > 0, and the root and the division are defined.
-    let sum = branches.iter().fold(Poly::zero(), |acc, b| acc.add(&b.rhs[b.k]));
-    let total = match sum.as_constant() {
-        Some(c) if c.is_positive() => c,
-        _ => {
-            return Err(errs.at(
-                ctx.key.span(),
-                format!(
-                    "the pivots (the entry k of each branch's right side) sum to {}, not a positive constant, so the largest could be zero",
-                    show(&sum, PolyStyle::Unicode, &r.vars)
-                ),
-            ));
-        }
-    };
+    let total = pivot_total(ctx, r, &branches)?;
 
     // One program for all sixteen entries, re-checked exactly.
     let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
