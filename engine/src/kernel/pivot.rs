@@ -26,7 +26,7 @@ use crate::algebra::{Poly, PolyStyle, Rational, Var};
 use crate::check::show;
 use crate::codegen::build;
 use crate::codegen::emit::{self, Scalar};
-use crate::codegen::slp::OpCount;
+use crate::codegen::slp::{OpCount, Slp};
 use crate::codegen::verify::outputs as verify_outputs;
 use crate::replay::Replay;
 use crate::report::{paren_labels, verdict_word};
@@ -285,15 +285,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         costs.iter().map(|c| c.plus(&common_ops)).max_by_key(|c| c.total()).unwrap_or_default()
     };
 
-    // Hypotheses the branches hold under, in file order.
-    let mut hypotheses: Vec<String> = Vec::new();
-    for h in r.hypotheses() {
-        if branches.iter().any(|b| b.claim.verdict.hypotheses().contains(&h.label))
-            && !hypotheses.contains(&h.label)
-        {
-            hypotheses.push(h.label.clone());
-        }
-    }
+    let hypotheses = hypotheses_of(r, &branches);
     let q_name = {
         let names = r.names();
         names.into_iter().find(|n| r.symbols_of(n).is_some_and(|v| v == q_vars))
@@ -320,40 +312,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         worst: ops,
     });
     let body = if ctx.select {
-        // Selects by the same comparisons as the `match`, so each lane gets exactly the
-        // operations the branching form would run for it.
-        let all_stmts = emit::statements(&slp, &locals, &scalar, &all);
-        let root = sqrt(&quote!(max));
-        let comps = (0..4).map(|j| {
-            let v: Vec<TokenStream> = (0..4)
-                .map(|k| {
-                    if j == k {
-                        quote!(pivot)
-                    } else {
-                        let a = emit::operand(&slp, slp.outputs[4 * k + j], &locals, &scalar);
-                        quote!(#a * scale)
-                    }
-                })
-                .collect();
-            let (v0, v1, v2, v3) = (&v[0], &v[1], &v[2], &v[3]);
-            quote!(if c { if c23 { #v3 } else { #v2 } } else if c01 { #v1 } else { #v0 })
-        });
-        quote! {
-            #(#bind)*
-            #(#all_stmts)*
-            // The comparisons of the branching form (ties to the lower k; a NaN compares false),
-            // as selects: no branch, so loops over this kernel vectorise.
-            let c01 = #t1 > #t0;
-            let c23 = #t3 > #t2;
-            let max01 = if c01 { #t1 } else { #t0 };
-            let max23 = if c23 { #t3 } else { #t2 };
-            let c = max23 > max01;
-            let max = if c { max23 } else { max01 };
-            let root = #root;
-            let scale = #half / root;
-            let pivot = root * #half;
-            [#(#comps),*]
-        }
+        select_body(&slp, &locals, &scalar, &bind, &t, &half, sqrt(&quote!(max)))
     } else {
         quote! {
             #(#bind)*
@@ -378,6 +337,67 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         hypotheses,
         error_bounds: None,
     })
+}
+
+/// The body of form "select": every branch's entries, the comparisons of the branching form as
+/// selects, one root and division, and each component chosen from the four branches'.
+fn select_body(
+    slp: &Slp,
+    locals: &[syn::Ident],
+    scalar: &Scalar,
+    bind: &[TokenStream],
+    t: &[TokenStream],
+    half: &TokenStream,
+    root: TokenStream,
+) -> TokenStream {
+    // Selects by the same comparisons as the `match`, so each lane gets exactly the
+    // operations the branching form would run for it.
+    let all = slp.live_from(&slp.outputs);
+    let all_stmts = emit::statements(slp, locals, scalar, &all);
+    let (t0, t1, t2, t3) = (&t[0], &t[1], &t[2], &t[3]);
+    let comps = (0..4).map(|j| {
+        let v: Vec<TokenStream> = (0..4)
+            .map(|k| {
+                if j == k {
+                    quote!(pivot)
+                } else {
+                    let a = emit::operand(slp, slp.outputs[4 * k + j], locals, scalar);
+                    quote!(#a * scale)
+                }
+            })
+            .collect();
+        let (v0, v1, v2, v3) = (&v[0], &v[1], &v[2], &v[3]);
+        quote!(if c { if c23 { #v3 } else { #v2 } } else if c01 { #v1 } else { #v0 })
+    });
+    quote! {
+        #(#bind)*
+        #(#all_stmts)*
+        // The comparisons of the branching form (ties to the lower k; a NaN compares false),
+        // as selects: no branch, so loops over this kernel vectorise.
+        let c01 = #t1 > #t0;
+        let c23 = #t3 > #t2;
+        let max01 = if c01 { #t1 } else { #t0 };
+        let max23 = if c23 { #t3 } else { #t2 };
+        let c = max23 > max01;
+        let max = if c { max23 } else { max01 };
+        let root = #root;
+        let scale = #half / root;
+        let pivot = root * #half;
+        [#(#comps),*]
+    }
+}
+
+/// The hypotheses the branches hold under, in file order.
+fn hypotheses_of(r: &Replay, branches: &[Branch]) -> Vec<String> {
+    let mut hypotheses: Vec<String> = Vec::new();
+    for h in r.hypotheses() {
+        if branches.iter().any(|b| b.claim.verdict.hypotheses().contains(&h.label))
+            && !hypotheses.contains(&h.label)
+        {
+            hypotheses.push(h.label.clone());
+        }
+    }
+    hypotheses
 }
 
 struct Docs<'a> {
