@@ -830,3 +830,80 @@ fn measured_errors_lie_within_the_proven_bounds_f64() {
 fn measured_errors_lie_within_the_proven_bounds_f32() {
     measured_errors_lie_within_the_proven_bounds::<f32>(0xb0_0e);
 }
+
+/// The proven bounds of the vector-rotation kernels of `core/src/rotate.rs`.
+fn proven_rotate_bounds(name: &str) -> Vec<f64> {
+    let source = include_str!("../../core/src/rotate.rs");
+    let core = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../core");
+    versor_engine::kernel::kernels_in(source, Some(&core))
+        .unwrap()
+        .into_iter()
+        .map(|k| k.unwrap_or_else(|e| panic!("{}", e.error)))
+        .find(|k| k.name == name)
+        .and_then(|k| k.error_bounds)
+        .unwrap_or_else(|| panic!("{name} states a bound"))
+}
+
+/// `v + q0 t + 𝐪 × t` with `t = 2 (𝐪 × v)` (what `rotate_unit` computes) and
+/// `(q0² − 𝐪 • 𝐪) v + 2 q0 (𝐪 × v) + 2 (𝐪 • v) 𝐪` (what `rotate` computes), in double-double.
+fn exact_rotations(q: [f64; 4], v: [f64; 3]) -> ([Dd; 3], [Dd; 3]) {
+    let [w, x, y, z] = q.map(Dd::of);
+    let p = [x, y, z];
+    let v = v.map(Dd::of);
+    let two = Dd::of(2.0);
+    let cross = |a: [Dd; 3], b: [Dd; 3]| {
+        [
+            a[1].mul(b[2]).sub(a[2].mul(b[1])),
+            a[2].mul(b[0]).sub(a[0].mul(b[2])),
+            a[0].mul(b[1]).sub(a[1].mul(b[0])),
+        ]
+    };
+    let dot = |a: [Dd; 3], b: [Dd; 3]| a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]));
+    let t = cross(p, v).map(|c| two.mul(c));
+    let pt = cross(p, t);
+    let unit = std::array::from_fn(|i| v[i].add(w.mul(t[i])).add(pt[i]));
+    let (s, pv, d) = (w.mul(w).sub(dot(p, p)), cross(p, v), dot(p, v));
+    let any = std::array::from_fn(|i| s.mul(v[i]).add(two.mul(w).mul(pv[i])).add(two.mul(d).mul(p[i])));
+    (unit, any)
+}
+
+fn rotation_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
+    let u = T::EPS / 2.0;
+    let (b_unit, b_any) = (proven_rotate_bounds("rotate_unit"), proven_rotate_bounds("rotate"));
+    let mut rng = Rng::new(seed);
+    let mut worst = 0.0f64;
+    for _ in 0..N_RANDOM {
+        let mut r = || T::of(rng.range(-1.0, 1.0));
+        let q: [T; 4] = [r(), r(), r(), r()];
+        let v: [T; 3] = [r(), r(), r()];
+        let (unit, any) = exact_rotations(q.map(Into::into), v.map(Into::into));
+        let (got_unit, got_any) = (versor::rotate::rotate_unit(q, v), versor::rotate::rotate(q, v));
+        for i in 0..3 {
+            for (got, want, bound) in [(got_unit[i], unit[i], b_unit[i]), (got_any[i], any[i], b_any[i])] {
+                let err = want.error(got.into()).abs() / u;
+                assert!(
+                    err <= bound,
+                    "{}: entry {}: {err} u > the proven {bound} u at {q:?}, {v:?}",
+                    T::NAME,
+                    i + 1
+                );
+                worst = worst.max(err / bound);
+            }
+        }
+    }
+    eprintln!(
+        "{} rotate, rotate_unit: the measured error reaches {:.0}% of the proven bound",
+        T::NAME,
+        100.0 * worst
+    );
+}
+
+#[test]
+fn rotation_errors_lie_within_the_proven_bounds_f64() {
+    rotation_errors_lie_within_the_proven_bounds::<f64>(0xb0_0f);
+}
+
+#[test]
+fn rotation_errors_lie_within_the_proven_bounds_f32() {
+    rotation_errors_lie_within_the_proven_bounds::<f32>(0xb0_10);
+}
