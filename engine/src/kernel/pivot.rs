@@ -18,15 +18,16 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use super::{
-    Claim, Errs, Input, Kernel, KernelArgs, KernelError, Signature, bindings, find_claim, function_item,
-    input_doc, scalar_kind, signature, verify_outputs,
-};
+use super::claim::{self, Claim};
+use super::docs::{input_doc, stated};
+use super::signature::{self, Input, Signature, bindings, scalar_kind};
+use super::{Errs, Kernel, KernelArgs, KernelError, function_item};
 use crate::algebra::{Poly, PolyStyle, Rational, Var};
 use crate::check::show;
 use crate::codegen::build;
 use crate::codegen::emit::{self, Scalar};
-use crate::codegen::slp::OpCount;
+use crate::codegen::slp::{OpCount, Slp};
+use crate::codegen::verify::outputs as verify_outputs;
 use crate::replay::Replay;
 use crate::report::{paren_labels, verdict_word};
 use crate::value::Shape;
@@ -87,7 +88,9 @@ fn pivot_of(lhs: &crate::value::Value) -> Option<(usize, [Var; 4])> {
     distinct.then_some((*k, q))
 }
 
-pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelError> {
+/// The branches, sorted by pivot: four claims that hold, each with the left side 4 qk q for one
+/// quaternion q of symbols and a different k, and a polynomial right side.
+fn read_branches(ctx: &Context, r: &mut Replay) -> Result<(Vec<Branch>, [Var; 4]), KernelError> {
     let errs = ctx.errs;
     if ctx.lits.len() != 4 {
         let at = ctx.lits.get(4).map_or(ctx.key.span(), |l| l.span());
@@ -104,7 +107,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
     let mut branches: Vec<Branch> = Vec::new();
     let mut q_vars: Option<[Var; 4]> = None;
     for lit in ctx.lits {
-        let claim = find_claim(r, lit, ctx.name, errs)?;
+        let claim = claim::find(r, lit, ctx.name, errs)?;
         let label = &claim.label;
         let names = |q: &[Var]| q.iter().map(|v| r.var_name(*v)).collect::<Vec<_>>().join(", ");
         let Some((k, q)) = pivot_of(&claim.lhs) else {
@@ -157,13 +160,34 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         let rhs: Vec<Poly> = rhs.num.iter().map(|p| p.scale(&inv)).collect();
         branches.push(Branch { lit: lit.clone(), claim, k, rhs });
     }
-    let q_vars = q_vars.unwrap_or([Var(0); 4]);
     branches.sort_by_key(|b| b.k);
+    Ok((branches, q_vars.unwrap_or([Var(0); 4])))
+}
+
+/// The pivots t_k = (rhs_k)_k must sum to a positive constant c, for every input: then the
+/// largest is at least c/4 > 0, and the root and the division are defined. That constant.
+fn pivot_total(ctx: &Context, r: &Replay, branches: &[Branch]) -> Result<Rational, KernelError> {
+    let sum = branches.iter().fold(Poly::zero(), |acc, b| acc.add(&b.rhs[b.k]));
+    match sum.as_constant() {
+        Some(c) if c.is_positive() => Ok(c),
+        _ => Err(ctx.errs.at(
+            ctx.key.span(),
+            format!(
+                "the pivots (the entry k of each branch's right side) sum to {}, not a positive constant, so the largest could be zero",
+                show(&sum, PolyStyle::Unicode, &r.vars)
+            ),
+        )),
+    }
+}
+
+pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelError> {
+    let errs = ctx.errs;
+    let (branches, q_vars) = read_branches(ctx, r)?;
 
     // The signature: parameters that provide every symbol of the right sides; a `[T; 4]` result.
     let func = ctx.func;
     let sig = &func.sig;
-    let Signature { inputs, element, ret } = signature(r, func, ctx.name, errs)?;
+    let Signature { inputs, element, ret } = signature::read(r, func, ctx.name, errs)?;
     let input_vars: Vec<Var> = inputs.iter().flat_map(|i| i.vars.clone()).collect();
     for b in &branches {
         if let Some(v) = b.rhs.iter().flat_map(|p| p.vars()).find(|v| !input_vars.contains(v)) {
@@ -177,7 +201,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
             ));
         }
     }
-    let ret_ok = matches!(super::array_of(&ret), Some((Some(4), e)) if super::array_of(&e).is_some_and(|(n, _)| n.is_none()));
+    let ret_ok = matches!(signature::array_of(&ret), Some((Some(4), e)) if signature::array_of(&e).is_some_and(|(n, _)| n.is_none()));
     if !ret_ok {
         return Err(errs
             .on(&ret, "a pivoting kernel returns the quaternion: the return type is `[T; 4]`".to_string()));
@@ -187,21 +211,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
     let scalar = scalar_kind(&element, sig, ctx.args.real.clone(), Some(real_ord.clone()))
         .map_err(|m| errs.on(&element, m))?;
 
-    // The pivots t_k = (rhs_k)_k must sum to a positive constant c, for every input: then the
-    // largest is at least c/4 > 0, and the root and the division are defined.
-    let sum = branches.iter().fold(Poly::zero(), |acc, b| acc.add(&b.rhs[b.k]));
-    let total = match sum.as_constant() {
-        Some(c) if c.is_positive() => c,
-        _ => {
-            return Err(errs.at(
-                ctx.key.span(),
-                format!(
-                    "the pivots (the entry k of each branch's right side) sum to {}, not a positive constant, so the largest could be zero",
-                    show(&sum, PolyStyle::Unicode, &r.vars)
-                ),
-            ));
-        }
-    };
+    let total = pivot_total(ctx, r, &branches)?;
 
     // One program for all sixteen entries, re-checked exactly.
     let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
@@ -275,15 +285,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         costs.iter().map(|c| c.plus(&common_ops)).max_by_key(|c| c.total()).unwrap_or_default()
     };
 
-    // Hypotheses the branches hold under, in file order.
-    let mut hypotheses: Vec<String> = Vec::new();
-    for h in r.hypotheses() {
-        if branches.iter().any(|b| b.claim.verdict.hypotheses().contains(&h.label))
-            && !hypotheses.contains(&h.label)
-        {
-            hypotheses.push(h.label.clone());
-        }
-    }
+    let hypotheses = hypotheses_of(r, &branches);
     let q_name = {
         let names = r.names();
         names.into_iter().find(|n| r.symbols_of(n).is_some_and(|v| v == q_vars))
@@ -310,40 +312,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         worst: ops,
     });
     let body = if ctx.select {
-        // Selects by the same comparisons as the `match`, so each lane gets exactly the
-        // operations the branching form would run for it.
-        let all_stmts = emit::statements(&slp, &locals, &scalar, &all);
-        let root = sqrt(&quote!(max));
-        let comps = (0..4).map(|j| {
-            let v: Vec<TokenStream> = (0..4)
-                .map(|k| {
-                    if j == k {
-                        quote!(pivot)
-                    } else {
-                        let a = emit::operand(&slp, slp.outputs[4 * k + j], &locals, &scalar);
-                        quote!(#a * scale)
-                    }
-                })
-                .collect();
-            let (v0, v1, v2, v3) = (&v[0], &v[1], &v[2], &v[3]);
-            quote!(if c { if c23 { #v3 } else { #v2 } } else if c01 { #v1 } else { #v0 })
-        });
-        quote! {
-            #(#bind)*
-            #(#all_stmts)*
-            // The comparisons of the branching form (ties to the lower k; a NaN compares false),
-            // as selects: no branch, so loops over this kernel vectorise.
-            let c01 = #t1 > #t0;
-            let c23 = #t3 > #t2;
-            let max01 = if c01 { #t1 } else { #t0 };
-            let max23 = if c23 { #t3 } else { #t2 };
-            let c = max23 > max01;
-            let max = if c { max23 } else { max01 };
-            let root = #root;
-            let scale = #half / root;
-            let pivot = root * #half;
-            [#(#comps),*]
-        }
+        select_body(&slp, &locals, &scalar, &bind, &t, &half, sqrt(&quote!(max)))
     } else {
         quote! {
             #(#bind)*
@@ -366,7 +335,69 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         claim: labels.join(", "),
         derivation: ctx.name.to_string(),
         hypotheses,
+        error_bounds: None,
     })
+}
+
+/// The body of form "select": every branch's entries, the comparisons of the branching form as
+/// selects, one root and division, and each component chosen from the four branches'.
+fn select_body(
+    slp: &Slp,
+    locals: &[syn::Ident],
+    scalar: &Scalar,
+    bind: &[TokenStream],
+    t: &[TokenStream],
+    half: &TokenStream,
+    root: TokenStream,
+) -> TokenStream {
+    // Selects by the same comparisons as the `match`, so each lane gets exactly the
+    // operations the branching form would run for it.
+    let all = slp.live_from(&slp.outputs);
+    let all_stmts = emit::statements(slp, locals, scalar, &all);
+    let (t0, t1, t2, t3) = (&t[0], &t[1], &t[2], &t[3]);
+    let comps = (0..4).map(|j| {
+        let v: Vec<TokenStream> = (0..4)
+            .map(|k| {
+                if j == k {
+                    quote!(pivot)
+                } else {
+                    let a = emit::operand(slp, slp.outputs[4 * k + j], locals, scalar);
+                    quote!(#a * scale)
+                }
+            })
+            .collect();
+        let (v0, v1, v2, v3) = (&v[0], &v[1], &v[2], &v[3]);
+        quote!(if c { if c23 { #v3 } else { #v2 } } else if c01 { #v1 } else { #v0 })
+    });
+    quote! {
+        #(#bind)*
+        #(#all_stmts)*
+        // The comparisons of the branching form (ties to the lower k; a NaN compares false),
+        // as selects: no branch, so loops over this kernel vectorise.
+        let c01 = #t1 > #t0;
+        let c23 = #t3 > #t2;
+        let max01 = if c01 { #t1 } else { #t0 };
+        let max23 = if c23 { #t3 } else { #t2 };
+        let c = max23 > max01;
+        let max = if c { max23 } else { max01 };
+        let root = #root;
+        let scale = #half / root;
+        let pivot = root * #half;
+        [#(#comps),*]
+    }
+}
+
+/// The hypotheses the branches hold under, in file order.
+fn hypotheses_of(r: &Replay, branches: &[Branch]) -> Vec<String> {
+    let mut hypotheses: Vec<String> = Vec::new();
+    for h in r.hypotheses() {
+        if branches.iter().any(|b| b.claim.verdict.hypotheses().contains(&h.label))
+            && !hypotheses.contains(&h.label)
+        {
+            hypotheses.push(h.label.clone());
+        }
+    }
+    hypotheses
 }
 
 struct Docs<'a> {
@@ -416,17 +447,7 @@ fn doc_lines(f: &Docs) -> Vec<String> {
         f.total
     ));
     if !f.hypotheses.is_empty() {
-        let stated: Vec<String> = f
-            .hypotheses
-            .iter()
-            .filter_map(|l| r.hypotheses().iter().find(|h| &h.label == l))
-            .map(|h| {
-                let text = r.text(h.span);
-                let text = text.strip_prefix(&format!("({})", h.label)).unwrap_or(text).trim();
-                format!("({}) `{}`", h.label, text.strip_prefix("assume").unwrap_or(text).trim())
-            })
-            .collect();
-        d.push(format!(" The result is {q} (or its negative) where {} hold.", stated.join(" and ")));
+        d.push(format!(" The result is {q} (or its negative) where {} hold.", stated(r, f.hypotheses)));
     }
     d.push(String::new());
     let least = f.total.checked_div(&Rational::new(4, 1).expect("4")).unwrap_or_else(|| f.total.clone());
