@@ -11,5 +11,11 @@ fn main() {
     for _ in 0..n {
         std::hint::black_box(versor_engine::replay("a", versor_engine::ANNEX_A, &limits));
     }
-    eprintln!("replay (parse included): {:?}", t.elapsed() / n);
+    eprintln!("replay (parse and re-check included): {:?}", t.elapsed() / n);
+    let mut r = versor_engine::replay("a", versor_engine::ANNEX_A, &limits);
+    let t = std::time::Instant::now();
+    for _ in 0..n {
+        versor_engine::certify::certify(&mut r);
+    }
+    eprintln!("independent re-check alone: {:?}", t.elapsed() / n);
 }
