@@ -127,7 +127,9 @@ struct Oracles {
 
 impl Oracle for Oracles {
     fn prove(&mut self, generators: &[NPoly], target: &NPoly) -> Option<IdealCertificate> {
-        self.engine.prove(generators, target).or_else(|| recheck::oracle::Groebner::default().prove(generators, target))
+        self.engine
+            .prove(generators, target)
+            .or_else(|| recheck::oracle::Groebner::default().prove(generators, target))
     }
 }
 
@@ -190,7 +192,9 @@ pub fn certify(r: &mut Replay) {
                         refused.push(
                             Diagnostic::error("internal", span, format!("{REFUSED}: {why}"))
                                 .with_label("not reported as a verdict")
-                                .with_note("please report this: the engine and its independent checker disagree"),
+                                .with_note(
+                                    "please report this: the engine and its independent checker disagree",
+                                ),
                         );
                         certs.push(None);
                         new_verdicts.push(Verdict::Undecided(format!("{REFUSED}: {why}")));

@@ -577,6 +577,21 @@ impl<'s> Replayer<'s> {
                 self.bind(pattern, id, &def.names);
             }
             ast::StmtKind::LetSuchThat { name, lhs, rhs } => {
+                let mut ch = Vec::new();
+                lower::chains(lhs, &mut ch);
+                lower::chains(rhs, &mut ch);
+                if !ch.is_empty() {
+                    self.diags.push(
+                        Diagnostic::error(
+                            "ambiguous",
+                            lhs.span.to(rhs.span),
+                            "a definition cannot contain an unbracketed × chain",
+                        )
+                        .with_label("× is not associative: bracket the chain")
+                        .with_note("write (a × b) × c or a × (b × c)"),
+                    );
+                    return poison(self);
+                }
                 let Some(id) = self.such_that(name, lhs, rhs) else { return poison(self) };
                 self.env.names.insert(name.name.clone(), Binding::Node(id));
             }

@@ -299,6 +299,15 @@ fn assemble(shape: Shape, parts: &[Rc<Value>], bd: Bounds) -> Result<Value, Limi
 }
 
 fn linear_map(value: &Value, vars: &[Var; 3], span: Span) -> Result<Value, EvalError> {
+    // `⟨a b c⟩ / a` has numerators linear in the vector but is not linear: the denominator must
+    // be free of its variables.
+    if value.den.vars().iter().any(|w| vars.contains(w)) {
+        return Err(EvalError::NotLinear {
+            span,
+            entry: 0,
+            detail: "it divides by an expression in the variables".to_string(),
+        });
+    }
     let mut num = Vec::with_capacity(9);
     for (entry, p) in value.num.iter().enumerate() {
         let mut rest = p.clone();

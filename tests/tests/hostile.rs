@@ -186,3 +186,20 @@ fn names_that_print_alike_are_warned() {
     );
     assert!(!verdict(&r, "C.1").unwrap().holds(), "they are two symbols, so the claim is false");
 }
+
+#[test]
+fn let_such_that_is_refused_when_it_is_not_a_linear_map_or_picks_a_grouping() {
+    let v = "symbols a b c v1 v2 v3 a1 a2 a3 b1 b2 b3\nlet 𝐯 = ⟨v1 v2 v3⟩\nlet 𝐚 = ⟨a1 a2 a3⟩\nlet 𝐛 = ⟨b1 b2 b3⟩\n";
+    // A denominator in the variables: numerators linear, the map not.
+    let r = run(&format!("{v}let M such that 𝐯 / v1 = M 𝐯\n(C.1) M 𝐯 = 𝐯 / v1\n"));
+    assert!(
+        r.diagnostics.iter().any(|d| d.is_error() && d.message.contains("not linear")),
+        "{:#?}",
+        r.diagnostics
+    );
+    assert!(!r.verified());
+    // An unbracketed chain would silently pick a grouping.
+    let r = run(&format!("{v}let M such that 𝐚 × 𝐛 × 𝐯 = M 𝐯\n(C.1) M 𝐯 = (𝐚 × 𝐛) × 𝐯\n"));
+    assert!(r.diagnostics.iter().any(|d| d.is_error() && d.code == "ambiguous"), "{:#?}", r.diagnostics);
+    assert!(!r.verified());
+}
