@@ -71,6 +71,10 @@ fn json_report_has_a_stable_schema() {
     assert_eq!(verdict["residual"], "-4*q0*q3");
     assert_eq!(verdict["counterexample"]["q0"], "1/6");
     assert_eq!(verdict["hypotheses"][0], "F.1");
+    // The independent checker's certificate: the point, re-evaluated on its own.
+    let cert = &item["links"][0]["certificates"][0]["Point"];
+    assert_eq!(cert["entry"], 1, "{cert}");
+    assert_ne!(cert["lhs"], cert["rhs"]);
 
     let o = versor(&["verify", "--format", "json"]);
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
@@ -78,6 +82,11 @@ fn json_report_has_a_stable_schema() {
     let a10 = v["items"].as_array().unwrap().iter().find(|i| i["label"] == "A.10").unwrap();
     assert_eq!(a10["status"], "holds_under");
     assert_eq!(a10["hypotheses"], serde_json::json!(["A.4", "A.7"]));
+    // Holds under: cofactors over the hypotheses' generators, one certificate per link.
+    for link in a10["links"].as_array().unwrap() {
+        let entries = link["certificates"][0]["Ideal"]["entries"].as_array().expect("an ideal certificate");
+        assert!(!entries.is_empty(), "{link}");
+    }
     assert_eq!(a10["erratum"]["confirmed"], true);
 }
 

@@ -142,7 +142,12 @@ fn claimed(r: &Replay, v: &Verdict) -> Option<Claimed> {
         Verdict::HoldsUnder(labels) => Claimed::HoldsUnder(labels.clone()),
         Verdict::Fails(f) => Claimed::Fails {
             entry: f.entry_index,
-            point: f.point.iter().map(|(v, x)| (r.var_name(*v).to_string(), x.to_big())).collect::<Vec<_>>(),
+            point: f
+                .full_point
+                .iter()
+                .zip(&r.vars)
+                .map(|(x, name)| (name.clone(), x.to_big()))
+                .collect::<Vec<_>>(),
         },
         Verdict::Undecided(_) => return None,
     })

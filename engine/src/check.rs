@@ -98,8 +98,13 @@ pub struct Failure {
     pub residual: Poly,
     /// Labels of the hypotheses in force (the point satisfies all of them).
     pub hypotheses: Vec<String>,
-    /// A point, by variable, where the hypotheses hold, no divisor vanishes and the entry differs.
+    /// A point, by variable, where the hypotheses hold, no divisor vanishes and the entry differs
+    /// (only the variables that matter: those of the hypotheses, the divisors and both sides).
     pub point: Vec<(Var, Rational)>,
+    /// The whole point, one value per symbol (`Var(i)` is `full_point[i]`): a hypothesis as
+    /// written may mention symbols that cancel from its polynomials, and the independent check
+    /// evaluates it as written.
+    pub full_point: Vec<Rational>,
     pub lhs_value: Rational,
     pub rhs_value: Rational,
 }
@@ -590,6 +595,7 @@ impl Checker {
             residual: shown,
             hypotheses: self.labels(all),
             point: used.into_iter().map(|v| (v, point[v.0 as usize].clone())).collect(),
+            full_point: point,
             lhs_value: a,
             rhs_value: b,
         }))
@@ -659,6 +665,7 @@ mod tests {
             residual: c(1),
             hypotheses: vec!["C".into()],
             point: vec![],
+            full_point: vec![],
             lhs_value: Rational::new(1, 1).unwrap(),
             rhs_value: Rational::new(0, 1).unwrap(),
         }));

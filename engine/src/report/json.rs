@@ -46,6 +46,7 @@ pub fn report(r: &Replay) -> Json {
                         "verdict": verdict(r, &l.verdict),
                         "side_conditions": l.side_conditions,
                         "over_reals": l.over_reals,
+                        "certificates": l.certificates,
                         "chains": l.chains.iter().map(|c| json!({
                             "text": c.text, "groupings": c.groupings, "agree": c.agree
                         })).collect::<Vec<_>>(),
