@@ -50,6 +50,50 @@ fn a_closed_pipe_keeps_the_verdicts_exit_status() {
 }
 
 #[test]
+fn every_answer_is_json_with_format_json_and_doc_reports_failure() {
+    let o = versor(&["verify", "docs/examples/does-not-exist.versor", "--format", "json"]);
+    assert_eq!(o.status.code(), Some(2));
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout(&o)).expect("JSON for a file that cannot be read");
+    assert_eq!(v["verified"], false);
+    assert!(v["error"].as_str().unwrap().contains("does-not-exist"), "{v}");
+    // `versor doc` writes the document of a failing file, says so in it, and exits 1.
+    let o = versor(&["doc", "docs/examples/errors.versor"]);
+    assert_eq!(o.status.code(), Some(1));
+    let doc = stdout(&o);
+    assert!(doc.contains("## Errors") && doc.contains("unknown name"), "{doc}");
+    assert_eq!(versor(&["doc", "docs/examples/hypotheses.versor"]).status.code(), Some(0));
+}
+
+#[test]
+fn the_size_limit_holds_for_pipes() {
+    // A pipe has no length: the limit is enforced while reading, without reading it all.
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_versor"))
+        .args(["verify", "/dev/stdin", "--limit", "max_file_bytes=1000"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("runs");
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || {
+        let chunk = vec![b'0'; 4096];
+        // Far more than the limit; the writes fail once versor stops reading and exits.
+        for _ in 0..2_000 {
+            if stdin.write_all(&chunk).is_err() {
+                return true;
+            }
+        }
+        false
+    });
+    let out = child.wait_with_output().expect("finishes");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("max_file_bytes"));
+    assert!(writer.join().unwrap(), "versor read all 8 MB instead of stopping at the limit");
+}
+
+#[test]
 fn the_main_job_shows_verdicts_errata_and_the_kernel() {
     let out = stdout(&versor(&[]));
     for needle in ["(A.38)", "Errata (12)", "— verified", "pub fn rotation_unit", "23 operations"] {

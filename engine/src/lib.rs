@@ -38,20 +38,30 @@ pub const ANNEX_A_NAME: &str = "annex-a.versor";
 /// Reads a derivation file with the size limit applied before reading, and a clear error for a
 /// file that is missing, unreadable or not UTF-8.
 pub fn read_source(path: &std::path::Path, limits: &Limits) -> Result<String, String> {
+    use std::io::Read;
     let shown = path.display();
     let meta = std::fs::metadata(path).map_err(|e| format!("cannot read `{shown}`: {e}"))?;
     if meta.is_dir() {
         return Err(format!("`{shown}` is a directory, not a derivation file"));
     }
-    if meta.len() > limits.max_file_bytes as u64 {
-        return Err(format!(
-            "`{shown}` has {} bytes, more than the limit `max_file_bytes` = {}; {}",
-            meta.len(),
+    let too_big = |len: String| {
+        format!(
+            "`{shown}` has {len} bytes, more than the limit `max_file_bytes` = {}; {}",
             limits.max_file_bytes,
             Limits::how_to_raise("max_file_bytes")
-        ));
+        )
+    };
+    if meta.len() > limits.max_file_bytes as u64 {
+        return Err(too_big(meta.len().to_string()));
     }
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read `{shown}`: {e}"))?;
+    // A pipe or a device has no length to check first: read at most one byte past the limit.
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read `{shown}`: {e}"))?;
+    let mut bytes = Vec::new();
+    let cap = (limits.max_file_bytes as u64).saturating_add(1);
+    file.take(cap).read_to_end(&mut bytes).map_err(|e| format!("cannot read `{shown}`: {e}"))?;
+    if bytes.len() > limits.max_file_bytes {
+        return Err(too_big("more than that".to_string()));
+    }
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         format!("`{shown}` is not UTF-8 text: invalid byte at offset {at}")

@@ -163,8 +163,17 @@ fn source(file: &Option<PathBuf>, limits: &Limits) -> Result<(String, String), S
 fn run(command: Command) -> Result<ExitCode, String> {
     match command {
         Command::Verify { file, format, limits } => {
-            let limits = parse_limits(&limits)?;
-            let (name, text) = source(&file, &limits)?;
+            // With `--format json` even a file that cannot be read gets a JSON answer.
+            let read = parse_limits(&limits).and_then(|limits| Ok((source(&file, &limits)?, limits)));
+            let ((name, text), limits) = match (read, format) {
+                (Ok(x), _) => x,
+                (Err(msg), Format::Json) => {
+                    out(&format!("{}\n", report::json::error_document(&msg)));
+                    eprintln!("versor: {msg}");
+                    return Ok(ExitCode::from(2));
+                }
+                (Err(msg), Format::Text) => return Err(msg),
+            };
             let replay = versor_engine::replay(&name, &text, &limits);
             match format {
                 Format::Text => out(&report::text::render(&replay, true)),
@@ -221,11 +230,13 @@ fn run(command: Command) -> Result<ExitCode, String> {
         }
         Command::Doc { file, output, expand, limits } => {
             let limits = parse_limits(&limits)?;
-            let text = match &file {
-                None => versor::docgen::annex_document(),
+            let (text, verified) = match &file {
+                None => (versor::docgen::annex_document(), true),
                 Some(path) => {
                     let source = versor_engine::read_source(path, &limits)?;
-                    versor::docgen::document(&path.display().to_string(), &source, &limits, expand)
+                    let name = path.display().to_string();
+                    let verified = versor_engine::replay(&name, &source, &limits).verified();
+                    (versor::docgen::document(&name, &source, &limits, expand), verified)
                 }
             };
             match output {
@@ -233,7 +244,8 @@ fn run(command: Command) -> Result<ExitCode, String> {
                     .map_err(|e| format!("cannot write `{}`: {e}", out.display()))?,
                 None => out(&text),
             }
-            Ok(ExitCode::SUCCESS)
+            // The document is written either way; the status says whether it verifies.
+            Ok(if verified { ExitCode::SUCCESS } else { ExitCode::FAILURE })
         }
     }
 }

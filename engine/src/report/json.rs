@@ -17,6 +17,12 @@ pub fn render(r: &Replay) -> String {
     serde_json::to_string_pretty(&report(r)).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
+/// The JSON answer for a file that could not be read at all (exit status 2): the same `version`
+/// and `verified` keys as a report, and the error.
+pub fn error_document(message: &str) -> String {
+    json!({ "version": 1, "verified": false, "error": message }).to_string()
+}
+
 pub fn report(r: &Replay) -> Json {
     let items: Vec<Json> = r
         .items

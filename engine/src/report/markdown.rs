@@ -63,11 +63,30 @@ pub fn render(r: &Replay, opts: &Options) -> String {
         "Each claim `a = b` was expanded into polynomials with exact rational coefficients, entry by entry; \
          *holds* means `a − b` is the zero polynomial, *holds under (H)* that it reduces to zero modulo the \
          Gröbner basis of the hypotheses (H) and of no smaller set. A failing claim would be shown with the \
-         entry, the residual and a rational counterexample.\n"
+         entry, the residual and a rational counterexample. Symbols are real numbers: each verdict is a \
+         statement about the real points where its hypotheses hold and every divisor is nonzero, and every \
+         verdict was re-checked by an independent checker that shares no code with the engine.\n"
     );
     let hyps: Vec<String> = r.hypotheses().iter().map(|h| format!("({})", h.label)).collect();
     if !hyps.is_empty() {
         let _ = writeln!(out, "Hypotheses stated in the file: {}.\n", hyps.join(", "));
+    }
+
+    let errors: Vec<&crate::Diagnostic> = r.diagnostics.iter().filter(|d| d.is_error()).collect();
+    if !errors.is_empty() {
+        let _ = writeln!(out, "## Errors\n");
+        let _ = writeln!(out, "The file has errors; the statements they are in have no verdict.\n");
+        for d in errors {
+            let (line, col) = d.span.line_col(&r.source);
+            let _ = writeln!(
+                out,
+                "- `{}:{line}:{col}` {}: {}",
+                r.file_name,
+                d.code,
+                cell(&crate::diag::escape_text(&d.message))
+            );
+        }
+        let _ = writeln!(out);
     }
 
     let _ = writeln!(out, "## The derivation\n");
