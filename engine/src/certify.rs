@@ -18,6 +18,7 @@ use std::rc::Rc;
 use crate::algebra::{Budget, GroebnerBasis, Monomial, Poly, Rational, Var, cofactor, sos};
 use crate::check::Verdict;
 use crate::diag::Diagnostic;
+use crate::recheck::npoly::{Monomial as NMonomial, Q, Sym};
 use crate::recheck::{self, Certificate, Claimed, Fact, IdealCertificate, NPoly, Oracle};
 use crate::replay::Replay;
 
@@ -27,46 +28,61 @@ pub struct EngineOracle {
     pub max_steps: u64,
 }
 
-/// The variables of one question: names ↔ engine variables, in sorted name order (the
+/// The variables of one question: symbols ↔ engine variables, in sorted name order (the
 /// Rabinowitsch names `⟨t:…⟩` sort after every letter, so they are the smallest variables).
 struct Vars {
-    names: Vec<Rc<str>>,
-    index: HashMap<Rc<str>, Var>,
+    syms: Vec<Sym>,
+    index: HashMap<Sym, Var>,
 }
 
 impl Vars {
     fn of(polys: &[&NPoly]) -> Option<Vars> {
-        let mut names: Vec<Rc<str>> = polys.iter().flat_map(|p| p.names()).collect();
-        names.sort();
-        names.dedup();
-        let index = names
+        let mut syms: Vec<Sym> = polys.iter().flat_map(|p| p.syms()).collect();
+        syms.sort();
+        syms.dedup();
+        let mut named: Vec<(Rc<str>, Sym)> = syms.into_iter().map(|s| (s.name(), s)).collect();
+        named.sort();
+        let syms: Vec<Sym> = named.into_iter().map(|(_, s)| s).collect();
+        let index = syms
             .iter()
             .enumerate()
-            .map(|(i, n)| Some((n.clone(), Var(u16::try_from(i).ok()?))))
+            .map(|(i, s)| Some((*s, Var(u16::try_from(i).ok()?))))
             .collect::<Option<_>>()?;
-        Some(Vars { names, index })
+        Some(Vars { syms, index })
     }
 
     fn to_poly(&self, p: &NPoly) -> Option<Poly> {
         let mut terms = Vec::with_capacity(p.len());
+        let mut exps = vec![0u8; self.syms.len()];
         for (m, c) in p.terms() {
-            let mut exps = vec![0u8; self.names.len()];
-            for (name, e) in m {
-                exps[self.index.get(name)?.0 as usize] = u8::try_from(*e).ok()?;
+            exps.fill(0);
+            for (s, e) in m.factors() {
+                exps[self.index.get(s)?.0 as usize] = u8::try_from(*e).ok()?;
             }
-            terms.push((Monomial::from_exps(&exps), Rational::from_big(c.clone())));
+            let c = match c.small() {
+                Some((n, d)) => Rational::new(n, d)?,
+                None => Rational::from_big(c.to_big()),
+            };
+            terms.push((Monomial::from_exps(&exps), c));
         }
         Some(Poly::from_terms(terms))
     }
 
     fn to_npoly(&self, p: &Poly) -> NPoly {
-        let mut out = NPoly::zero();
-        for (m, c) in p.terms() {
-            let factors: Vec<(&str, u32)> =
-                m.vars().map(|(v, e)| (&*self.names[v.0 as usize], u32::from(e))).collect();
-            out = out.add(&NPoly::term(c.to_big(), &factors));
-        }
-        out
+        let terms = p
+            .terms()
+            .iter()
+            .map(|(m, c)| {
+                let m =
+                    NMonomial::from_factors(m.vars().map(|(v, e)| (self.syms[v.0 as usize], u32::from(e))));
+                let c = match c.as_i64() {
+                    Some(n) => Q::int(n),
+                    _ => Q::from_big(c.to_big()),
+                };
+                (m, c)
+            })
+            .collect();
+        NPoly::from_terms(terms)
     }
 }
 
@@ -127,7 +143,9 @@ struct Oracles {
 
 impl Oracle for Oracles {
     fn prove(&mut self, generators: &[NPoly], target: &NPoly) -> Option<IdealCertificate> {
-        self.engine.prove(generators, target).or_else(|| recheck::oracle::Groebner::default().prove(generators, target))
+        self.engine
+            .prove(generators, target)
+            .or_else(|| recheck::oracle::Groebner::default().prove(generators, target))
     }
 }
 
@@ -190,7 +208,9 @@ pub fn certify(r: &mut Replay) {
                         refused.push(
                             Diagnostic::error("internal", span, format!("{REFUSED}: {why}"))
                                 .with_label("not reported as a verdict")
-                                .with_note("please report this: the engine and its independent checker disagree"),
+                                .with_note(
+                                    "please report this: the engine and its independent checker disagree",
+                                ),
                         );
                         certs.push(None);
                         new_verdicts.push(Verdict::Undecided(format!("{REFUSED}: {why}")));

@@ -18,6 +18,7 @@ pub mod cert;
 pub mod eval;
 pub mod npoly;
 pub mod oracle;
+pub mod rat;
 pub mod val;
 
 use std::cell::RefCell;
@@ -30,6 +31,7 @@ use num_traits::{One, Zero};
 pub use cert::{Fact, IdealCertificate, Oracle, verify};
 use eval::{Eval, Evaluated, Kind, Lookup, Names, Val};
 pub use npoly::NPoly;
+use npoly::{Monomial, Q, Sym};
 
 use crate::syntax::ast;
 
@@ -235,40 +237,43 @@ impl Context {
         let mut ev = Eval::new(self, None);
         let y = ev.expr(lhs)?;
         let v = ev.expr(v)?;
-        let mut vars: Vec<String> = Vec::new();
+        let mut vars: Vec<Sym> = Vec::new();
         for p in &v.num {
-            let names = p.names();
-            let [x] = names.as_slice() else {
+            let syms = p.syms();
+            let [x] = syms.as_slice() else {
                 return Err("𝐯 must be a vector of distinct symbols".into());
             };
-            if *p != NPoly::var(x)
-                || vars.iter().any(|w| **w == **x)
+            if *p != NPoly::from_term(Monomial::from_factors([(*x, 1)]), Q::one())
+                || vars.contains(x)
                 || v.kind != Kind::Vector
                 || v.den != NPoly::one()
             {
                 return Err("𝐯 must be a vector of distinct symbols".into());
             }
-            vars.push(x.to_string());
+            vars.push(*x);
         }
         if y.kind != Kind::Vector || vars.len() != 3 {
             return Err(format!("`let {name} such that 𝐲 = {name} 𝐯` needs vectors 𝐲 and 𝐯"));
         }
-        if y.den.names().iter().any(|n| vars.iter().any(|w| **w == **n)) {
+        if y.den.syms().iter().any(|n| vars.contains(n)) {
             return Err("the left side's denominator depends on 𝐯: the map is not linear".into());
         }
         let mut num = vec![NPoly::zero(); 9];
         for (row, p) in y.num.iter().enumerate() {
             for (m, c) in p.terms() {
+                let m = m.factors();
                 let hits: Vec<usize> =
-                    m.iter().filter_map(|(n, _)| vars.iter().position(|w| **w == **n)).collect();
+                    m.iter().filter_map(|(n, _)| vars.iter().position(|w| w == n)).collect();
                 let [col] = hits.as_slice() else {
                     return Err(format!("component {} is not linear in 𝐯", row + 1));
                 };
-                let rest: Vec<_> = m.iter().filter(|(n, e)| **n != *vars[*col] || *e != 1).cloned().collect();
+                let rest: Vec<(Sym, u32)> =
+                    m.iter().filter(|(n, e)| *n != vars[*col] || *e != 1).copied().collect();
                 if rest.len() + 1 != m.len() {
                     return Err(format!("component {} has a power of a symbol of 𝐯", row + 1));
                 }
-                num[3 * row + col] = num[3 * row + col].add(&NPoly::from_term(rest, c.clone()));
+                num[3 * row + col] =
+                    num[3 * row + col].add(&NPoly::from_term(Monomial::from_factors(rest), c.clone()));
             }
         }
         Ok(Evaluated { value: Val { kind: Kind::Matrix, num, den: y.den }, divisors: ev.divisors })

@@ -1,113 +1,210 @@
-//! A naive exact polynomial over ℚ keyed by symbol *names*, for the independent re-checker.
+//! An exact polynomial over ℚ keyed by symbol *names*, for the independent re-checker.
 //!
-//! Nothing here is shared with the engine's `algebra` module: a monomial is a sorted list of
-//! `(name, exponent)` pairs (exponents ≥ 1, names distinct), a polynomial is a map from monomials
-//! to nonzero rational coefficients. Every operation rebuilds that canonical form, so two
-//! polynomials are equal exactly when their maps are equal, and "is zero" is "the map is empty".
-//! It is slow and obviously correct; the symbols stand for real numbers.
+//! Nothing here is shared with the engine's `algebra` module. A name is interned to a [`Sym`]
+//! (a small integer, the same for equal names, in a table of the thread: [`NPoly`] is not
+//! `Send`, so a polynomial never meets another thread's table); a monomial is a list of
+//! `(symbol, exponent)` pairs sorted by symbol (exponents ≥ 1, symbols distinct); a polynomial is
+//! a list of `(monomial, nonzero coefficient)` sorted strictly by monomial. Every operation
+//! rebuilds that canonical form, so two polynomials are equal exactly when their lists are
+//! equal, and "is zero" is "the list is empty". Coefficients are exact ([`Q`]: machine integers
+//! while they fit, big ones beyond). The symbols stand for real numbers; everything shown
+//! (names, [`fmt::Display`]) is by name, never by symbol number.
 
-use std::collections::{BTreeMap, HashMap};
+use std::cell::RefCell;
+use std::cmp::Ordering;
+use std::collections::HashMap;
 use std::fmt;
+use std::marker::PhantomData;
 use std::rc::Rc;
 
-use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
+use num_traits::Zero;
+use smallvec::SmallVec;
 
-/// A monomial: `(name, exponent)` pairs sorted by name, every exponent ≥ 1 (the empty list is 1).
-pub type Monomial = Vec<(Rc<str>, u32)>;
+pub use super::rat::Q;
 
-/// An exact polynomial in named real symbols. Canonical: no zero coefficient is stored.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct NPoly {
-    terms: BTreeMap<Monomial, BigRational>,
+/// An interned symbol name. Equal names have equal symbols within a thread.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Sym(u32);
+
+#[derive(Default)]
+struct Table {
+    ids: HashMap<Rc<str>, u32>,
+    names: Vec<Rc<str>>,
 }
 
-/// The product of two monomials: exponents of equal names add.
-fn mono_mul(a: &Monomial, b: &Monomial) -> Monomial {
-    let mut out = Vec::with_capacity(a.len() + b.len());
-    let (mut i, mut j) = (0, 0);
-    while i < a.len() && j < b.len() {
-        match a[i].0.cmp(&b[j].0) {
-            std::cmp::Ordering::Less => {
-                out.push(a[i].clone());
-                i += 1;
+thread_local! {
+    static TABLE: RefCell<Table> = RefCell::default();
+}
+
+impl Sym {
+    pub fn of(name: &str) -> Sym {
+        TABLE.with(|t| {
+            let mut t = t.borrow_mut();
+            if let Some(&id) = t.ids.get(name) {
+                return Sym(id);
             }
-            std::cmp::Ordering::Greater => {
-                out.push(b[j].clone());
-                j += 1;
-            }
-            std::cmp::Ordering::Equal => {
-                out.push((a[i].0.clone(), a[i].1 + b[j].1));
-                i += 1;
-                j += 1;
+            let id = u32::try_from(t.names.len()).expect("fewer than 2³² names");
+            let name: Rc<str> = Rc::from(name);
+            t.names.push(name.clone());
+            t.ids.insert(name, id);
+            Sym(id)
+        })
+    }
+
+    pub fn name(self) -> Rc<str> {
+        TABLE.with(|t| t.borrow().names[self.0 as usize].clone())
+    }
+}
+
+/// A monomial: `(symbol, exponent)` pairs sorted by symbol, every exponent ≥ 1 (empty is 1).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Monomial(SmallVec<[(Sym, u32); 4]>);
+
+impl Monomial {
+    /// From pairs in any order; exponents of a repeated symbol add, zero exponents are dropped.
+    pub fn from_factors(factors: impl IntoIterator<Item = (Sym, u32)>) -> Monomial {
+        let mut v: SmallVec<[(Sym, u32); 4]> = factors.into_iter().filter(|f| f.1 > 0).collect();
+        v.sort_by_key(|f| f.0);
+        let mut out: SmallVec<[(Sym, u32); 4]> = SmallVec::with_capacity(v.len());
+        for (s, e) in v {
+            match out.last_mut() {
+                Some(last) if last.0 == s => last.1 = last.1.checked_add(e).expect("exponent overflow"),
+                _ => out.push((s, e)),
             }
         }
+        Monomial(out)
     }
-    out.extend_from_slice(&a[i..]);
-    out.extend_from_slice(&b[j..]);
-    out
+
+    /// The `(symbol, exponent)` pairs, by symbol.
+    pub fn factors(&self) -> &[(Sym, u32)] {
+        &self.0
+    }
+
+    pub fn is_one(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// The product: exponents of equal symbols add.
+    pub fn mul(&self, b: &Monomial) -> Monomial {
+        let (a, b) = (&self.0, &b.0);
+        let mut out = SmallVec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                Ordering::Less => {
+                    out.push(a[i]);
+                    i += 1;
+                }
+                Ordering::Greater => {
+                    out.push(b[j]);
+                    j += 1;
+                }
+                Ordering::Equal => {
+                    out.push((a[i].0, a[i].1.checked_add(b[j].1).expect("exponent overflow")));
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        out.extend_from_slice(&b[j..]);
+        Monomial(out)
+    }
+}
+
+impl Ord for Monomial {
+    /// Lexicographic on exponent vectors with the lower-numbered symbols first: a total order
+    /// that multiplication preserves (so a polynomial times one term stays sorted). It only
+    /// makes the stored form canonical; nothing shown depends on it.
+    fn cmp(&self, other: &Monomial) -> Ordering {
+        for (x, y) in self.0.iter().zip(&other.0) {
+            if x.0 != y.0 {
+                // The one with the lower symbol has a power of it that the other lacks.
+                return y.0.cmp(&x.0);
+            }
+            if x.1 != y.1 {
+                return x.1.cmp(&y.1);
+            }
+        }
+        self.0.len().cmp(&other.0.len())
+    }
+}
+
+impl PartialOrd for Monomial {
+    fn partial_cmp(&self, other: &Monomial) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// An exact polynomial in named real symbols. Canonical: terms sorted strictly by monomial, no
+/// zero coefficient. Not `Send` (its symbols are numbered in this thread's table).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct NPoly {
+    terms: Vec<(Monomial, Q)>,
+    local: PhantomData<Rc<()>>,
 }
 
 impl NPoly {
+    fn of_sorted(terms: Vec<(Monomial, Q)>) -> NPoly {
+        debug_assert!(terms.windows(2).all(|w| w[0].0 < w[1].0) && terms.iter().all(|t| !t.1.is_zero()));
+        NPoly { terms, local: PhantomData }
+    }
+
+    /// From terms in any order: like monomials are combined and zero coefficients dropped.
+    pub fn from_terms(mut terms: Vec<(Monomial, Q)>) -> NPoly {
+        // A stable sort: runs already in order (a product's rows) are merged, not re-sorted.
+        terms.sort_by(|a, b| a.0.cmp(&b.0));
+        let mut out: Vec<(Monomial, Q)> = Vec::with_capacity(terms.len());
+        for (m, c) in terms {
+            match out.last_mut() {
+                Some(last) if last.0 == m => last.1 = last.1.add(&c),
+                _ => out.push((m, c)),
+            }
+        }
+        out.retain(|t| !t.1.is_zero());
+        NPoly::of_sorted(out)
+    }
+
     pub fn zero() -> NPoly {
         NPoly::default()
     }
 
     pub fn one() -> NPoly {
-        NPoly::constant(BigRational::one())
+        NPoly::constant_q(Q::one())
     }
 
     pub fn constant(c: BigRational) -> NPoly {
-        let mut p = NPoly::zero();
-        p.add_term(Vec::new(), c);
-        p
+        NPoly::constant_q(Q::from_big(c))
+    }
+
+    pub fn constant_q(c: Q) -> NPoly {
+        NPoly::from_term(Monomial::default(), c)
     }
 
     pub fn integer(n: i64) -> NPoly {
-        NPoly::constant(BigRational::from_integer(BigInt::from(n)))
+        NPoly::constant_q(Q::int(n))
     }
 
     /// The symbol `name` itself.
     pub fn var(name: &str) -> NPoly {
-        let mut p = NPoly::zero();
-        p.add_term(vec![(Rc::from(name), 1)], BigRational::one());
-        p
+        NPoly::from_term(Monomial::from_factors([(Sym::of(name), 1)]), Q::one())
     }
 
     /// `c · m` for a monomial given as a list of `(name, exponent)` in any order.
     pub fn term(c: BigRational, factors: &[(&str, u32)]) -> NPoly {
-        let mut p = NPoly::one();
-        for &(name, e) in factors {
-            p = p.mul(&NPoly::var(name).pow(e));
-        }
-        p.scale(&c)
+        NPoly::from_term(
+            Monomial::from_factors(factors.iter().map(|&(n, e)| (Sym::of(n), e))),
+            Q::from_big(c),
+        )
     }
 
-    /// `c · m` for a canonical monomial (sorted names, exponents ≥ 1).
-    pub fn from_term(m: Monomial, c: BigRational) -> NPoly {
-        debug_assert!(m.windows(2).all(|w| w[0].0 < w[1].0) && m.iter().all(|t| t.1 > 0));
-        let mut p = NPoly::zero();
-        p.add_term(m, c);
-        p
-    }
-
-    /// Adds `c · m` in place, keeping the form canonical.
-    fn add_term(&mut self, m: Monomial, c: BigRational) {
+    /// `c · m`.
+    pub fn from_term(m: Monomial, c: Q) -> NPoly {
         if c.is_zero() {
-            return;
+            return NPoly::zero();
         }
-        match self.terms.entry(m) {
-            std::collections::btree_map::Entry::Vacant(v) => {
-                v.insert(c);
-            }
-            std::collections::btree_map::Entry::Occupied(mut o) => {
-                *o.get_mut() += c;
-                if o.get().is_zero() {
-                    o.remove();
-                }
-            }
-        }
+        NPoly::of_sorted(vec![(m, c)])
     }
 
     pub fn is_zero(&self) -> bool {
@@ -116,16 +213,20 @@ impl NPoly {
 
     /// The constant value, if the polynomial has no symbol.
     pub fn as_constant(&self) -> Option<BigRational> {
-        match self.terms.len() {
-            0 => Some(BigRational::zero()),
-            1 => self.terms.get(&Vec::new()).cloned(),
+        self.as_constant_q().map(|c| c.to_big())
+    }
+
+    pub fn as_constant_q(&self) -> Option<Q> {
+        match self.terms.as_slice() {
+            [] => Some(Q::zero()),
+            [(m, c)] if m.is_one() => Some(c.clone()),
             _ => None,
         }
     }
 
-    /// The terms, monomials in ascending order.
-    pub fn terms(&self) -> impl Iterator<Item = (&Monomial, &BigRational)> {
-        self.terms.iter()
+    /// The terms, in the stored (canonical) order.
+    pub fn terms(&self) -> impl Iterator<Item = (&Monomial, &Q)> {
+        self.terms.iter().map(|(m, c)| (m, c))
     }
 
     /// The number of terms.
@@ -137,55 +238,95 @@ impl NPoly {
         self.terms.is_empty()
     }
 
-    /// Every symbol name that occurs.
-    pub fn names(&self) -> Vec<Rc<str>> {
-        let mut out: Vec<Rc<str>> = self.terms.keys().flatten().map(|(n, _)| n.clone()).collect();
+    /// Every symbol that occurs, by symbol number.
+    pub fn syms(&self) -> Vec<Sym> {
+        let mut out: Vec<Sym> = self.terms.iter().flat_map(|(m, _)| m.0.iter().map(|f| f.0)).collect();
         out.sort();
         out.dedup();
         out
     }
 
-    pub fn add(&self, other: &NPoly) -> NPoly {
-        let mut out = self.clone();
-        for (m, c) in &other.terms {
-            out.add_term(m.clone(), c.clone());
-        }
+    /// Every symbol name that occurs, sorted by name.
+    pub fn names(&self) -> Vec<Rc<str>> {
+        let mut out: Vec<Rc<str>> = self.syms().into_iter().map(Sym::name).collect();
+        out.sort();
         out
     }
 
+    /// `self + sign·other` by a merge of the two sorted lists.
+    fn combine(&self, other: &NPoly, negate: bool) -> NPoly {
+        let (a, b) = (&self.terms, &other.terms);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        let signed = |c: &Q| if negate { c.neg() } else { c.clone() };
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                Ordering::Less => {
+                    out.push(a[i].clone());
+                    i += 1;
+                }
+                Ordering::Greater => {
+                    out.push((b[j].0.clone(), signed(&b[j].1)));
+                    j += 1;
+                }
+                Ordering::Equal => {
+                    let c = if negate { a[i].1.sub(&b[j].1) } else { a[i].1.add(&b[j].1) };
+                    if !c.is_zero() {
+                        out.push((a[i].0.clone(), c));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        out.extend(b[j..].iter().map(|(m, c)| (m.clone(), signed(c))));
+        NPoly::of_sorted(out)
+    }
+
+    pub fn add(&self, other: &NPoly) -> NPoly {
+        self.combine(other, false)
+    }
+
     pub fn neg(&self) -> NPoly {
-        NPoly { terms: self.terms.iter().map(|(m, c)| (m.clone(), -c)).collect() }
+        NPoly::of_sorted(self.terms.iter().map(|(m, c)| (m.clone(), c.neg())).collect())
     }
 
     pub fn sub(&self, other: &NPoly) -> NPoly {
-        self.add(&other.neg())
+        self.combine(other, true)
     }
 
     pub fn scale(&self, c: &BigRational) -> NPoly {
+        self.scale_q(&Q::from_big(c.clone()))
+    }
+
+    pub fn scale_q(&self, c: &Q) -> NPoly {
         if c.is_zero() {
             return NPoly::zero();
         }
         if c.is_one() {
             return self.clone();
         }
-        NPoly { terms: self.terms.iter().map(|(m, k)| (m.clone(), k * c)).collect() }
+        // A product of nonzero rationals is nonzero: the form stays canonical.
+        NPoly::of_sorted(self.terms.iter().map(|(m, k)| (m.clone(), k.mul(c))).collect())
     }
 
     pub fn mul(&self, other: &NPoly) -> NPoly {
         // A constant factor (most denominators are 1) only scales.
-        if let Some(c) = other.as_constant() {
-            return self.scale(&c);
+        if let Some(c) = other.as_constant_q() {
+            return self.scale_q(&c);
         }
-        if let Some(c) = self.as_constant() {
-            return other.scale(&c);
+        if let Some(c) = self.as_constant_q() {
+            return other.scale_q(&c);
         }
-        let mut out = NPoly::zero();
-        for (ma, ca) in &self.terms {
-            for (mb, cb) in &other.terms {
-                out.add_term(mono_mul(ma, mb), ca * cb);
+        let (small, large) = if self.len() <= other.len() { (self, other) } else { (other, self) };
+        let mut out = Vec::with_capacity(small.len() * large.len());
+        for (ma, ca) in &small.terms {
+            for (mb, cb) in &large.terms {
+                out.push((ma.mul(mb), ca.mul(cb)));
             }
         }
-        out
+        NPoly::from_terms(out)
     }
 
     /// `self^e` (`self^0` = 1, also for the zero polynomial).
@@ -201,9 +342,10 @@ impl NPoly {
     pub fn eval(&self, point: &HashMap<String, BigRational>) -> Result<BigRational, String> {
         let mut sum = BigRational::zero();
         for (m, c) in &self.terms {
-            let mut t = c.clone();
-            for (name, e) in m {
-                let Some(x) = point.get(&**name) else {
+            let mut t = c.to_big();
+            for (s, e) in m.factors() {
+                let name = s.name();
+                let Some(x) = point.get(&*name) else {
                     return Err(format!("the point gives no value for `{name}`"));
                 };
                 t *= num_traits::pow(x.clone(), *e as usize);
@@ -215,12 +357,24 @@ impl NPoly {
 }
 
 impl fmt::Display for NPoly {
-    /// `2*q0^2*q1 - 1/2*x'0 + 3`, highest monomials (in map order) first; `0` for zero.
+    /// `2*q0^2*q1 - 1/2*x'0 + 3`: the factors of a monomial by name, the monomials by name
+    /// (compared as lists of `(name, exponent)`), highest first; `0` for zero.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.terms.is_empty() {
             return f.write_str("0");
         }
-        for (n, (m, c)) in self.terms.iter().rev().enumerate() {
+        type Named<'a> = (Vec<(Rc<str>, u32)>, &'a Q);
+        let mut named: Vec<Named> = self
+            .terms
+            .iter()
+            .map(|(m, c)| {
+                let mut ns: Vec<(Rc<str>, u32)> = m.factors().iter().map(|(s, e)| (s.name(), *e)).collect();
+                ns.sort();
+                (ns, c)
+            })
+            .collect();
+        named.sort_by(|a, b| b.0.cmp(&a.0));
+        for (n, (m, c)) in named.iter().enumerate() {
             let neg = c.is_negative();
             match (n, neg) {
                 (0, true) => f.write_str("-")?,
@@ -254,6 +408,7 @@ impl serde::Serialize for NPoly {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use num_bigint::BigInt;
 
     fn q(n: i64, d: i64) -> BigRational {
         BigRational::new(BigInt::from(n), BigInt::from(d))

@@ -11,11 +11,24 @@
 
 use std::cmp::Ordering;
 
-use num_rational::BigRational;
-use num_traits::One;
+use std::rc::Rc;
 
 use super::cert::{IdealCertificate, Oracle};
-use super::npoly::{Monomial, NPoly};
+use super::npoly::{self, NPoly, Q, Sym};
+
+/// A monomial as these oracles see it: `(name, exponent)` pairs sorted by name.
+type Monomial = Vec<(Rc<str>, u32)>;
+
+fn named(m: &npoly::Monomial) -> Monomial {
+    let mut out: Monomial = m.factors().iter().map(|(s, e)| (s.name(), *e)).collect();
+    out.sort();
+    out
+}
+
+/// `c · m`.
+fn term(m: Monomial, c: Q) -> NPoly {
+    NPoly::from_term(npoly::Monomial::from_factors(m.iter().map(|(n, e)| (Sym::of(n), *e))), c)
+}
 
 /// Division by the generators in the order given, under each term order in turn.
 #[derive(Clone, Copy, Debug, Default)]
@@ -83,8 +96,8 @@ impl Order {
     }
 }
 
-fn leading(p: &NPoly, o: Order) -> Option<(Monomial, BigRational)> {
-    p.terms().max_by(|x, y| o.cmp(x.0, y.0)).map(|(m, c)| (m.clone(), c.clone()))
+fn leading(p: &NPoly, o: Order) -> Option<(Monomial, Q)> {
+    p.terms().map(|(m, c)| (named(m), c)).max_by(|x, y| o.cmp(&x.0, &y.0)).map(|(m, c)| (m, c.clone()))
 }
 
 /// `a / b` when the monomial `b` divides `a`.
@@ -108,7 +121,7 @@ fn mono_div(a: &Monomial, b: &Monomial) -> Option<Monomial> {
 
 impl Division {
     fn divide(&self, generators: &[NPoly], target: &NPoly, o: Order) -> Option<IdealCertificate> {
-        let leads: Vec<Option<(Monomial, BigRational)>> = generators.iter().map(|g| leading(g, o)).collect();
+        let leads: Vec<Option<(Monomial, Q)>> = generators.iter().map(|g| leading(g, o)).collect();
         let mut cofactors = vec![NPoly::zero(); generators.len()];
         let mut p = target.clone();
         let limit = if self.max_steps == 0 { 100_000 } else { self.max_steps };
@@ -118,7 +131,7 @@ impl Division {
             };
             let (i, q) = leads.iter().enumerate().find_map(|(i, l)| {
                 let (lm, lc) = l.as_ref()?;
-                Some((i, NPoly::from_term(mono_div(&m, lm)?, &c / lc)))
+                Some((i, term(mono_div(&m, lm)?, c.div(lc)?)))
             })?;
             p = p.sub(&q.mul(&generators[i]));
             cofactors[i] = cofactors[i].add(&q);
@@ -142,18 +155,15 @@ fn reduce(
     steps: &mut usize,
 ) -> Option<(NPoly, Vec<NPoly>)> {
     let o = GROEBNER_ORDER;
-    let leads: Vec<(Monomial, BigRational)> =
-        basis.iter().map(|(b, _)| leading(b, o).expect("nonzero")).collect();
+    let leads: Vec<(Monomial, Q)> = basis.iter().map(|(b, _)| leading(b, o).expect("nonzero")).collect();
     let mut rest = p.clone();
     let mut rep = rep.to_vec();
     let mut rem = NPoly::zero();
     while let Some((m, c)) = leading(&rest, o) {
         // A step costs one, and a large polynomial its size: the budget bounds the work.
         *steps = steps.checked_sub(1 + rest.len() + rep.iter().map(NPoly::len).sum::<usize>())?;
-        let hit = leads
-            .iter()
-            .enumerate()
-            .find_map(|(k, (lm, lc))| Some((k, NPoly::from_term(mono_div(&m, lm)?, &c / lc))));
+        let hit =
+            leads.iter().enumerate().find_map(|(k, (lm, lc))| Some((k, term(mono_div(&m, lm)?, c.div(lc)?))));
         match hit {
             Some((k, q)) => {
                 rest = rest.sub(&q.mul(&basis[k].0));
@@ -162,7 +172,7 @@ fn reduce(
                 }
             }
             None => {
-                let t = NPoly::from_term(m, c);
+                let t = term(m, c);
                 rest = rest.sub(&t);
                 rem = rem.add(&t);
             }
@@ -225,8 +235,8 @@ impl Oracle for Groebner {
             if mono_div(&l, &mi).is_some_and(|r| r == mj) {
                 continue; // coprime leading monomials: the S-polynomial reduces to zero
             }
-            let fi = NPoly::from_term(mono_div(&l, &mi)?, BigRational::one() / ci);
-            let fj = NPoly::from_term(mono_div(&l, &mj)?, BigRational::one() / cj);
+            let fi = term(mono_div(&l, &mi)?, Q::one().div(&ci)?);
+            let fj = term(mono_div(&l, &mj)?, Q::one().div(&cj)?);
             let s = fi.mul(&basis[i].0).sub(&fj.mul(&basis[j].0));
             let rep: Vec<NPoly> =
                 basis[i].1.iter().zip(&basis[j].1).map(|(a, b)| fi.mul(a).sub(&fj.mul(b))).collect();
