@@ -152,11 +152,13 @@ impl<'n> Eval<'n> {
     /// Charges the product of `a` and `b` to the work left, refusing it beyond [`MAX_WORK`].
     fn guard(&mut self, a: &Val, b: &Val) -> R<()> {
         let cost = size(a).saturating_mul(size(b));
-        self.work = self.work.checked_sub(cost).ok_or(format!(
-            "too large to expand: this needs more than {MAX_WORK} term products ({} × {} terms here)",
-            size(a),
-            size(b)
-        ))?;
+        self.work = self.work.checked_sub(cost).ok_or_else(|| {
+            format!(
+                "too large to expand: this needs more than {MAX_WORK} term products ({} × {} terms here)",
+                size(a),
+                size(b)
+            )
+        })?;
         Ok(())
     }
 
@@ -170,7 +172,7 @@ impl<'n> Eval<'n> {
         match &e.kind {
             ExprKind::Num(t) => parse_number(t)
                 .map(|c| Val::scalar(NPoly::constant(c)))
-                .ok_or(format!("`{t}` is not a number")),
+                .ok_or_else(|| format!("`{t}` is not a number")),
             ExprKind::Name(id) => self.name(&id.name),
             ExprKind::Paren(a) => self.expr(a),
             ExprKind::Neg(a) => Ok(self.expr(a)?.neg()),
@@ -195,9 +197,9 @@ impl<'n> Eval<'n> {
                 self.next_pick += 1;
                 let vals = items.iter().map(|x| self.expr(x)).collect::<R<Vec<_>>>()?;
                 let all = groupings(0, items.len());
-                let g = all
-                    .get(pick)
-                    .ok_or(format!("grouping {pick} of a {}-operand chain does not exist", items.len()))?;
+                let g = all.get(pick).ok_or_else(|| {
+                    format!("grouping {pick} of a {}-operand chain does not exist", items.len())
+                })?;
                 grouped(g, &vals)
             }
             ExprKind::Call { func, args } => self.call(&func.name, args),
@@ -301,7 +303,7 @@ impl<'n> Eval<'n> {
                 _ if op == BinOp::Compose => Err(format!("∘ of a {lk:?} and a {rk:?}")),
                 (Scalar, _) => Ok(r.scale(&l)),
                 (_, Scalar) => Ok(l.scale(&r)),
-                _ => matmul(&l, &r).ok_or(format!("no product of a {lk:?} and a {rk:?}")),
+                _ => matmul(&l, &r).ok_or_else(|| format!("no product of a {lk:?} and a {rk:?}")),
             },
             BinOp::Dot if (lk, rk) == (Vector, Vector) => Ok(dot(&l, &r)),
             BinOp::Cross if (lk, rk) == (Vector, Vector) => Ok(cross(&l, &r)),

@@ -328,7 +328,7 @@ impl Context {
         window: usize,
         picks: &[usize],
     ) -> Result<(Val, Val, Vec<NPoly>), String> {
-        let s = self.stmts.get(stmt).ok_or(format!("there is no statement {stmt}"))?;
+        let s = self.stmts.get(stmt).ok_or_else(|| format!("there is no statement {stmt}"))?;
         let chain = match &s.kind {
             ast::StmtKind::Claim(chain) | ast::StmtKind::Let { chain, .. } => chain,
             _ => return Err(format!("statement {stmt} is not a claim")),
@@ -402,8 +402,9 @@ impl Context {
                 }
                 let mut entries = Vec::new();
                 for (e, target) in res.iter().enumerate().filter(|(_, p)| !p.is_zero()) {
-                    let cert =
-                        oracle.prove(&generators, target).ok_or(format!("no certificate for entry {e}"))?;
+                    let cert = oracle
+                        .prove(&generators, target)
+                        .ok_or_else(|| format!("no certificate for entry {e}"))?;
                     verify(&generators, target, &cert).map_err(|m| format!("entry {e}: {m}"))?;
                     entries.push((e, cert));
                 }

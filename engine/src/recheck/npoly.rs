@@ -107,8 +107,9 @@ impl Monomial {
                 }
             }
         }
-        out.extend_from_slice(&a[i..]);
-        out.extend_from_slice(&b[j..]);
+        for &f in a[i..].iter().chain(&b[j..]) {
+            out.push(f);
+        }
         Monomial(out)
     }
 }

@@ -48,6 +48,12 @@ impl Q {
     /// `n / d` reduced, for `d > 0`.
     fn ratio(n: i128, d: i128) -> Q {
         debug_assert!(d > 0);
+        if d == 1 {
+            return match i64::try_from(n) {
+                Ok(n) if n != i64::MIN => Q(Repr::Small { n, d: 1 }),
+                _ => Q(Repr::Big(Box::new(BigRational::from_integer(BigInt::from(n))))),
+            };
+        }
         let g = gcd(n.unsigned_abs(), d.unsigned_abs());
         // `g` divides `d > 0`, so it is at least 1 and fits `i128`.
         let (n, d) = (n / g as i128, d / g as i128);

@@ -88,12 +88,12 @@ impl Val {
 
     /// `a ± b` of one kind, over the product of the denominators (or the shared one).
     pub(crate) fn add(&self, b: &Val, sign: i64) -> Val {
-        let s = |p: &NPoly| if sign < 0 { p.neg() } else { p.clone() };
+        let pm = |x: &NPoly, y: &NPoly| if sign < 0 { x.sub(y) } else { x.add(y) };
         if self.den == b.den {
-            let num = self.num.iter().zip(&b.num).map(|(x, y)| x.add(&s(y))).collect();
+            let num = self.num.iter().zip(&b.num).map(|(x, y)| pm(x, y)).collect();
             return self.with(self.kind, num);
         }
-        let num = self.num.iter().zip(&b.num).map(|(x, y)| x.mul(&b.den).add(&s(y).mul(&self.den))).collect();
+        let num = self.num.iter().zip(&b.num).map(|(x, y)| pm(&x.mul(&b.den), &y.mul(&self.den))).collect();
         Val { kind: self.kind, num, den: self.den.mul(&b.den) }
     }
 
