@@ -23,9 +23,11 @@ fn c(n: i64) -> NPoly {
 }
 
 /// A parsed file (no diagnostics allowed) and its re-checking context.
-fn setup(src: &str) -> (ast::File, Context) {
+fn setup(src: &str) -> (&'static ast::File, Context<'static>) {
     let (file, diags) = parse(src, &Limits::default());
     assert!(diags.is_empty(), "{diags:?}");
+    // The context borrows the file; a test's few files may live as long as the test.
+    let file: &'static ast::File = Box::leak(Box::new(file));
     let ctx = Context::new(&file, src).expect("context");
     (file, ctx)
 }

@@ -89,9 +89,9 @@ struct Hypothesis {
 }
 
 /// A file prepared for re-checking: its symbols, definitions and statements.
-pub struct Context {
+pub struct Context<'f> {
     /// The statements that count: an erratum's reading in place of the erratum.
-    stmts: Vec<ast::Stmt>,
+    stmts: Vec<&'f ast::Stmt>,
     /// The label of each statement of the file (an erratum's own, else its reading's).
     labels: Vec<Option<String>>,
     symbols: HashSet<String>,
@@ -147,19 +147,19 @@ fn residual(a: &Val, b: &Val) -> Vec<NPoly> {
     a.num.iter().zip(&b.num).map(|(x, y)| x.mul(&b.den).sub(&y.mul(&a.den))).collect()
 }
 
-impl Context {
+impl<'f> Context<'f> {
     /// Prepares `file` (parsed from `source`) for re-checking. Errors of individual definitions
     /// (defined twice, a reserved name) are kept and reported when the name is used.
-    pub fn new(file: &ast::File, source: &str) -> Result<Context, String> {
+    pub fn new(file: &'f ast::File, source: &str) -> Result<Context<'f>, String> {
         if file.stmts.iter().any(|s| s.span.end as usize > source.len()) {
             return Err("the syntax tree does not belong to this source (a span is past its end)".into());
         }
-        let stmts: Vec<ast::Stmt> = file
+        let stmts: Vec<&ast::Stmt> = file
             .stmts
             .iter()
             .map(|s| match &s.kind {
-                ast::StmtKind::Erratum(e) => e.reading.clone(),
-                _ => s.clone(),
+                ast::StmtKind::Erratum(e) => &e.reading,
+                _ => s,
             })
             .collect();
         let labels = file
@@ -482,7 +482,7 @@ impl Context {
     }
 }
 
-impl Names for Context {
+impl Names for Context<'_> {
     fn lookup(&self, name: &str) -> Result<Lookup, String> {
         if eval::is_reserved(name) {
             return Err(format!("`{name}` is a builtin name"));
