@@ -207,7 +207,7 @@ impl<'f> Context<'f> {
             return Err("a definition depends on itself".into());
         }
         self.busy.borrow_mut().push(stmt);
-        let result = self.evaluate_definition(&self.stmts[stmt]).map(Rc::new);
+        let result = self.evaluate_definition(self.stmts[stmt]).map(Rc::new);
         self.busy.borrow_mut().retain(|&s| s != stmt);
         self.memo.borrow_mut().insert(stmt, result.clone());
         result
