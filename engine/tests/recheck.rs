@@ -28,7 +28,7 @@ fn setup(src: &str) -> (&'static ast::File, Context<'static>) {
     assert!(diags.is_empty(), "{diags:?}");
     // The context borrows the file; a test's few files may live as long as the test.
     let file: &'static ast::File = Box::leak(Box::new(file));
-    let ctx = Context::new(&file, src).expect("context");
+    let ctx = Context::new(file, src).expect("context");
     (file, ctx)
 }
 
@@ -48,7 +48,7 @@ fn check(
     claimed: Claimed,
 ) -> Result<Certificate, String> {
     let (file, ctx) = setup(src);
-    ctx.check_link(stmt_of(&file, label), window, picks, &claimed, &mut Division::default())
+    ctx.check_link(stmt_of(file, label), window, picks, &claimed, &mut Division::default())
 }
 
 fn fails(entry: usize, point: &[(&str, i64)]) -> Claimed {
@@ -75,7 +75,7 @@ fn check_with(
     cert: IdealCertificate,
 ) -> Result<Certificate, String> {
     let (file, ctx) = setup(src);
-    ctx.check_link(stmt_of(&file, label), 0, &[], &claimed, &mut Fixed(cert))
+    ctx.check_link(stmt_of(file, label), 0, &[], &claimed, &mut Fixed(cert))
 }
 
 const ANNEX: &str = versor_engine::ANNEX_A;
