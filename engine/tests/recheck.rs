@@ -356,7 +356,7 @@ fn the_groebner_oracle_finds_what_division_cannot() {
     // y² − x = x·(x y − 1) − y·(x² − y): not a division by the generators in any of the orders.
     let src = "symbols x y\n(G.1) assume x² = y\n(G.2) assume x y = 1\n(G.3) y² = x\n";
     let (file, ctx) = setup(src);
-    let s = stmt_of(&file, "G.3");
+    let s = stmt_of(file, "G.3");
     let claimed = under(&["G.1", "G.2"]);
     let err = ctx.check_link(s, 0, &[], &claimed, &mut Division::default()).unwrap_err();
     assert!(err.contains("no certificate"), "{err}");
