@@ -23,10 +23,12 @@ fn c(n: i64) -> NPoly {
 }
 
 /// A parsed file (no diagnostics allowed) and its re-checking context.
-fn setup(src: &str) -> (ast::File, Context) {
+fn setup(src: &str) -> (&'static ast::File, Context<'static>) {
     let (file, diags) = parse(src, &Limits::default());
     assert!(diags.is_empty(), "{diags:?}");
-    let ctx = Context::new(&file, src).expect("context");
+    // The context borrows the file; a test's few files may live as long as the test.
+    let file: &'static ast::File = Box::leak(Box::new(file));
+    let ctx = Context::new(file, src).expect("context");
     (file, ctx)
 }
 
@@ -46,7 +48,7 @@ fn check(
     claimed: Claimed,
 ) -> Result<Certificate, String> {
     let (file, ctx) = setup(src);
-    ctx.check_link(stmt_of(&file, label), window, picks, &claimed, &mut Division::default())
+    ctx.check_link(stmt_of(file, label), window, picks, &claimed, &mut Division::default())
 }
 
 fn fails(entry: usize, point: &[(&str, i64)]) -> Claimed {
@@ -73,7 +75,7 @@ fn check_with(
     cert: IdealCertificate,
 ) -> Result<Certificate, String> {
     let (file, ctx) = setup(src);
-    ctx.check_link(stmt_of(&file, label), 0, &[], &claimed, &mut Fixed(cert))
+    ctx.check_link(stmt_of(file, label), 0, &[], &claimed, &mut Fixed(cert))
 }
 
 const ANNEX: &str = versor_engine::ANNEX_A;
@@ -354,7 +356,7 @@ fn the_groebner_oracle_finds_what_division_cannot() {
     // y² − x = x·(x y − 1) − y·(x² − y): not a division by the generators in any of the orders.
     let src = "symbols x y\n(G.1) assume x² = y\n(G.2) assume x y = 1\n(G.3) y² = x\n";
     let (file, ctx) = setup(src);
-    let s = stmt_of(&file, "G.3");
+    let s = stmt_of(file, "G.3");
     let claimed = under(&["G.1", "G.2"]);
     let err = ctx.check_link(s, 0, &[], &claimed, &mut Division::default()).unwrap_err();
     assert!(err.contains("no certificate"), "{err}");

@@ -18,6 +18,7 @@ pub mod cert;
 pub mod eval;
 pub mod npoly;
 pub mod oracle;
+pub mod rat;
 pub mod val;
 
 use std::cell::RefCell;
@@ -30,6 +31,7 @@ use num_traits::{One, Zero};
 pub use cert::{Fact, IdealCertificate, Oracle, verify};
 use eval::{Eval, Evaluated, Kind, Lookup, Names, Val};
 pub use npoly::NPoly;
+use npoly::{Monomial, Q, Sym};
 
 use crate::syntax::ast;
 
@@ -87,9 +89,9 @@ struct Hypothesis {
 }
 
 /// A file prepared for re-checking: its symbols, definitions and statements.
-pub struct Context {
+pub struct Context<'f> {
     /// The statements that count: an erratum's reading in place of the erratum.
-    stmts: Vec<ast::Stmt>,
+    stmts: Vec<&'f ast::Stmt>,
     /// The label of each statement of the file (an erratum's own, else its reading's).
     labels: Vec<Option<String>>,
     symbols: HashSet<String>,
@@ -145,19 +147,19 @@ fn residual(a: &Val, b: &Val) -> Vec<NPoly> {
     a.num.iter().zip(&b.num).map(|(x, y)| x.mul(&b.den).sub(&y.mul(&a.den))).collect()
 }
 
-impl Context {
+impl<'f> Context<'f> {
     /// Prepares `file` (parsed from `source`) for re-checking. Errors of individual definitions
     /// (defined twice, a reserved name) are kept and reported when the name is used.
-    pub fn new(file: &ast::File, source: &str) -> Result<Context, String> {
+    pub fn new(file: &'f ast::File, source: &str) -> Result<Context<'f>, String> {
         if file.stmts.iter().any(|s| s.span.end as usize > source.len()) {
             return Err("the syntax tree does not belong to this source (a span is past its end)".into());
         }
-        let stmts: Vec<ast::Stmt> = file
+        let stmts: Vec<&ast::Stmt> = file
             .stmts
             .iter()
             .map(|s| match &s.kind {
-                ast::StmtKind::Erratum(e) => e.reading.clone(),
-                _ => s.clone(),
+                ast::StmtKind::Erratum(e) => &e.reading,
+                _ => s,
             })
             .collect();
         let labels = file
@@ -205,7 +207,7 @@ impl Context {
             return Err("a definition depends on itself".into());
         }
         self.busy.borrow_mut().push(stmt);
-        let result = self.evaluate_definition(&self.stmts[stmt]).map(Rc::new);
+        let result = self.evaluate_definition(self.stmts[stmt]).map(Rc::new);
         self.busy.borrow_mut().retain(|&s| s != stmt);
         self.memo.borrow_mut().insert(stmt, result.clone());
         result
@@ -235,40 +237,43 @@ impl Context {
         let mut ev = Eval::new(self, None);
         let y = ev.expr(lhs)?;
         let v = ev.expr(v)?;
-        let mut vars: Vec<String> = Vec::new();
+        let mut vars: Vec<Sym> = Vec::new();
         for p in &v.num {
-            let names = p.names();
-            let [x] = names.as_slice() else {
+            let syms = p.syms();
+            let [x] = syms.as_slice() else {
                 return Err("𝐯 must be a vector of distinct symbols".into());
             };
-            if *p != NPoly::var(x)
-                || vars.iter().any(|w| **w == **x)
+            if *p != NPoly::from_term(Monomial::from_factors([(*x, 1)]), Q::one())
+                || vars.contains(x)
                 || v.kind != Kind::Vector
                 || v.den != NPoly::one()
             {
                 return Err("𝐯 must be a vector of distinct symbols".into());
             }
-            vars.push(x.to_string());
+            vars.push(*x);
         }
         if y.kind != Kind::Vector || vars.len() != 3 {
             return Err(format!("`let {name} such that 𝐲 = {name} 𝐯` needs vectors 𝐲 and 𝐯"));
         }
-        if y.den.names().iter().any(|n| vars.iter().any(|w| **w == **n)) {
+        if y.den.syms().iter().any(|n| vars.contains(n)) {
             return Err("the left side's denominator depends on 𝐯: the map is not linear".into());
         }
         let mut num = vec![NPoly::zero(); 9];
         for (row, p) in y.num.iter().enumerate() {
             for (m, c) in p.terms() {
+                let m = m.factors();
                 let hits: Vec<usize> =
-                    m.iter().filter_map(|(n, _)| vars.iter().position(|w| **w == **n)).collect();
+                    m.iter().filter_map(|(n, _)| vars.iter().position(|w| w == n)).collect();
                 let [col] = hits.as_slice() else {
                     return Err(format!("component {} is not linear in 𝐯", row + 1));
                 };
-                let rest: Vec<_> = m.iter().filter(|(n, e)| **n != *vars[*col] || *e != 1).cloned().collect();
+                let rest: Vec<(Sym, u32)> =
+                    m.iter().filter(|(n, e)| *n != vars[*col] || *e != 1).copied().collect();
                 if rest.len() + 1 != m.len() {
                     return Err(format!("component {} has a power of a symbol of 𝐯", row + 1));
                 }
-                num[3 * row + col] = num[3 * row + col].add(&NPoly::from_term(rest, c.clone()));
+                num[3 * row + col] =
+                    num[3 * row + col].add(&NPoly::from_term(Monomial::from_factors(rest), c.clone()));
             }
         }
         Ok(Evaluated { value: Val { kind: Kind::Matrix, num, den: y.den }, divisors: ev.divisors })
@@ -323,7 +328,7 @@ impl Context {
         window: usize,
         picks: &[usize],
     ) -> Result<(Val, Val, Vec<NPoly>), String> {
-        let s = self.stmts.get(stmt).ok_or(format!("there is no statement {stmt}"))?;
+        let s = self.stmts.get(stmt).ok_or_else(|| format!("there is no statement {stmt}"))?;
         let chain = match &s.kind {
             ast::StmtKind::Claim(chain) | ast::StmtKind::Let { chain, .. } => chain,
             _ => return Err(format!("statement {stmt} is not a claim")),
@@ -397,8 +402,9 @@ impl Context {
                 }
                 let mut entries = Vec::new();
                 for (e, target) in res.iter().enumerate().filter(|(_, p)| !p.is_zero()) {
-                    let cert =
-                        oracle.prove(&generators, target).ok_or(format!("no certificate for entry {e}"))?;
+                    let cert = oracle
+                        .prove(&generators, target)
+                        .ok_or_else(|| format!("no certificate for entry {e}"))?;
                     verify(&generators, target, &cert).map_err(|m| format!("entry {e}: {m}"))?;
                     entries.push((e, cert));
                 }
@@ -476,7 +482,7 @@ impl Context {
     }
 }
 
-impl Names for Context {
+impl Names for Context<'_> {
     fn lookup(&self, name: &str) -> Result<Lookup, String> {
         if eval::is_reserved(name) {
             return Err(format!("`{name}` is a builtin name"));
