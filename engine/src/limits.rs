@@ -26,6 +26,9 @@ pub struct Limits {
     /// Readings of one claim with unbracketed `×` chains (each chain of n operands has
     /// Catalan(n−1) groupings).
     pub max_readings: usize,
+    /// Bits of any exact coefficient (numerator and denominator together), checked before every
+    /// product: `(((10^60)^64)^64)^64` would otherwise need 50 million bits.
+    pub max_constant_bits: u64,
     /// Symbols declared in one file (each is a polynomial variable; exponent vectors are dense,
     /// so memory grows with this).
     pub max_symbols: usize,
@@ -48,6 +51,7 @@ impl Default for Limits {
             max_readings: 64,
             max_kernel_ops: 4_096,
             max_symbols: 1_024,
+            max_constant_bits: 16_384,
         }
     }
 }
@@ -66,6 +70,7 @@ impl Limits {
         ("max_readings", "readings of a claim with unbracketed × chains"),
         ("max_kernel_ops", "operations of one generated kernel"),
         ("max_symbols", "symbols declared in one file (at most 32768)"),
+        ("max_constant_bits", "bits of any exact coefficient (at most 1048576)"),
     ];
 
     /// Sets a limit by name; `Err` says which names exist or why the value is refused.
@@ -93,6 +98,12 @@ impl Limits {
             }
             "max_readings" => self.max_readings = usize::try_from(value).map_err(|_| too_big())?,
             "max_kernel_ops" => self.max_kernel_ops = usize::try_from(value).map_err(|_| too_big())?,
+            "max_constant_bits" => {
+                if value > 1 << 20 {
+                    return Err(format!("limit `max_constant_bits` is at most 1048576, not {value}"));
+                }
+                self.max_constant_bits = value
+            }
             "max_symbols" => {
                 // Variables are 16-bit indices, and the checker needs room for one variable per
                 // divisor of the hypotheses after the symbols.

@@ -235,7 +235,11 @@ impl Replay {
 }
 
 fn bounds(limits: &Limits) -> Bounds {
-    Bounds { max_degree: limits.max_degree.min(255), max_terms: limits.max_terms }
+    Bounds {
+        max_degree: limits.max_degree.min(255),
+        max_terms: limits.max_terms,
+        max_bits: limits.max_constant_bits.min(1 << 20),
+    }
 }
 
 /// Replays a derivation: parses, checks every statement, and collects all diagnostics.
@@ -742,6 +746,12 @@ impl<'s> Replayer<'s> {
                         "max_degree",
                         format!(
                             "this product has degree {needed}, more than the limit `max_degree` = {limit}"
+                        ),
+                    ),
+                    crate::algebra::LimitExceeded::Bits { limit, needed } => (
+                        "max_constant_bits",
+                        format!(
+                            "this product's coefficients could need {needed} bits, more than the limit `max_constant_bits` = {limit}"
                         ),
                     ),
                     crate::algebra::LimitExceeded::Terms { limit, needed } => (

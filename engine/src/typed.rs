@@ -176,8 +176,7 @@ impl Program {
                 // |q|² of the numerators: the denominator's square is nonzero already.
                 let mut s = Poly::zero();
                 for p in &v.num {
-                    let sq = p
-                        .checked_mul(p, bounds.max_degree, bounds.max_terms)
+                    let sq = crate::value::mul(p, p, bounds)
                         .map_err(|what| EvalError::Limit { span: self.nodes[id.0 as usize].span, what })?;
                     s = s.add(&sq);
                 }
@@ -284,7 +283,7 @@ fn assemble(shape: Shape, parts: &[Rc<Value>], bd: Bounds) -> Result<Value, Limi
     let product = |skip: Option<&Poly>| -> Result<Poly, LimitExceeded> {
         let mut d = Poly::one();
         for q in distinct.iter().filter(|q| Some(**q) != skip) {
-            d = d.checked_mul(q, bd.max_degree, bd.max_terms)?;
+            d = crate::value::mul(&d, q, bd)?;
         }
         Ok(d)
     };
@@ -292,7 +291,7 @@ fn assemble(shape: Shape, parts: &[Rc<Value>], bd: Bounds) -> Result<Value, Limi
     for p in parts {
         let cofactor = product(Some(&p.den))?;
         for n in &p.num {
-            num.push(n.checked_mul(&cofactor, bd.max_degree, bd.max_terms)?);
+            num.push(crate::value::mul(n, &cofactor, bd)?);
         }
     }
     Ok(Value { shape, num, den: product(None)? })

@@ -72,6 +72,8 @@ impl fmt::Display for Shape {
 pub struct Bounds {
     pub max_degree: u32,
     pub max_terms: usize,
+    /// Bits of any coefficient (numerator plus denominator), checked before a product.
+    pub max_bits: u64,
 }
 
 /// `num[i] / den` for each entry `i` (row-major for matrices; scalar part first for quaternions).
@@ -372,7 +374,15 @@ impl Value {
     }
 }
 
-fn mul(a: &Poly, b: &Poly, bd: Bounds) -> R<Poly> {
+/// `a·b` within the bounds: degree, terms and coefficient bits, each checked before expanding.
+pub fn mul(a: &Poly, b: &Poly, bd: Bounds) -> R<Poly> {
+    // A product's coefficient needs at most the two factors' bits and a carry per term summed:
+    // refuse before multiplying numbers that input can make arbitrarily large.
+    let needed = a.max_coefficient_bits() + b.max_coefficient_bits();
+    if needed > bd.max_bits {
+        let carry = (usize::BITS - a.len().min(b.len()).leading_zeros()) as u64;
+        return Err(LimitExceeded::Bits { limit: bd.max_bits, needed: needed + carry });
+    }
     a.checked_mul(b, bd.max_degree, bd.max_terms)
 }
 

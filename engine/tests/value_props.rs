@@ -8,7 +8,7 @@ use proptest::prelude::*;
 use versor_engine::algebra::{LimitExceeded, Poly, Rational, Var};
 use versor_engine::value::{Bounds, Shape, Value};
 
-const WIDE: Bounds = Bounds { max_degree: 64, max_terms: 100_000 };
+const WIDE: Bounds = Bounds { max_degree: 64, max_terms: 100_000, max_bits: 1 << 20 };
 
 type Num = Vec<Rational>;
 
@@ -198,7 +198,7 @@ fn sums_are_checked_against_the_term_limit() {
     // applies to each partial sum, not only to each product.
     let full = Value::dot(&a, &b, WIDE).unwrap();
     let terms = full.num[0].len();
-    let tight = |max_terms| Bounds { max_degree: 64, max_terms };
+    let tight = |max_terms| Bounds { max_degree: 64, max_terms, max_bits: 1 << 20 };
     assert!(Value::dot(&a, &b, tight(terms)).is_ok());
     assert!(matches!(
         Value::dot(&a, &b, tight(terms - 1)),
@@ -212,7 +212,7 @@ fn sums_are_checked_against_the_term_limit() {
 #[test]
 fn products_are_checked_against_the_degree_limit() {
     let q = operand(0, Shape::Quaternion, false);
-    let deg = |max_degree| Bounds { max_degree, max_terms: 100_000 };
+    let deg = |max_degree| Bounds { max_degree, max_terms: 100_000, max_bits: 1 << 20 };
     // Entries have degree 1 over a denominator of degree 2: q∘q has a denominator of degree 4.
     assert!(Value::hamilton(&q, &q, deg(4)).is_ok());
     assert!(matches!(Value::hamilton(&q, &q, deg(3)), Err(LimitExceeded::Degree { limit: 3, needed: 4 })));

@@ -83,6 +83,9 @@ fn every_limit_has_a_clear_error() {
     }
     src.push_str(&format!("(X.1) {chain} = v0\n"));
     check_limit(&src, &d, "max_readings");
+    // Constants are bounded in bits, before the product that would exceed them: this ran for
+    // minutes, in `verify`, in `emit` and in the macro.
+    check_limit("symbols x\n(X.1) (((10^60)^64)^64)^64 x = x\n", &d, "max_constant_bits");
     // Symbols past the limit are refused, never aliased to earlier ones (`s0 = s65536` held when
     // indices wrapped at 2^16).
     let names: Vec<String> = (0..=1024).map(|i| format!("s{i}")).collect();

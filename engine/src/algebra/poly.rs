@@ -32,6 +32,14 @@ pub enum LimitExceeded {
         /// The degree the product would have.
         needed: u32,
     },
+    /// A coefficient of the product could need `needed` bits (numerator and denominator);
+    /// `limit` is the bound in force.
+    Bits {
+        /// The bound in force.
+        limit: u64,
+        /// The bits a coefficient could need.
+        needed: u64,
+    },
     /// Expanding the product would form `needed` term products (an upper bound on its size).
     Terms {
         /// The bound in force.
@@ -552,6 +560,11 @@ impl Poly {
     /// The terms, leading term first.
     pub fn terms(&self) -> &[(Monomial, Rational)] {
         &self.terms
+    }
+
+    /// The largest coefficient size, in bits of numerator plus denominator.
+    pub fn max_coefficient_bits(&self) -> u64 {
+        self.terms.iter().map(|(_, c)| c.bits()).max().unwrap_or(0)
     }
 
     /// Number of terms.

@@ -106,6 +106,16 @@ impl Rational {
         }
     }
 
+    /// Bits of the numerator plus bits of the denominator: the size a product adds up.
+    pub fn bits(&self) -> u64 {
+        match &self.0 {
+            Repr::Small { num, den } => {
+                u64::from(64 - num.unsigned_abs().leading_zeros()) + u64::from(64 - den.get().leading_zeros())
+            }
+            Repr::Big(b) => b.numer().bits() + b.denom().bits(),
+        }
+    }
+
     /// 0.
     #[inline]
     pub const fn zero() -> Rational {

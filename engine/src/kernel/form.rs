@@ -75,7 +75,11 @@ pub(crate) fn plan(
     span: proc_macro2::Span,
     errs: &Errs,
 ) -> Result<Plan, KernelError> {
-    let bounds = Bounds { max_degree: limits.max_degree.min(255), max_terms: limits.max_terms };
+    let bounds = Bounds {
+        max_degree: limits.max_degree.min(255),
+        max_terms: limits.max_terms,
+        max_bits: limits.max_constant_bits.min(1 << 20),
+    };
     let value = &*claim.lhs;
     let label = &claim.label;
     let quats: Vec<&Input> = inputs.iter().filter(|i| i.shape == Shape::Quaternion).collect();
