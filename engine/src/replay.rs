@@ -563,37 +563,14 @@ impl<'s> Replayer<'s> {
         match &def.stmt.kind {
             ast::StmtKind::Let { pattern, chain } => {
                 let e = &chain[0];
-                let mut ch = Vec::new();
-                lower::chains(e, &mut ch);
-                if !ch.is_empty() {
-                    self.diags.push(
-                        Diagnostic::error(
-                            "ambiguous",
-                            e.span,
-                            "a definition cannot contain an unbracketed × chain",
-                        )
-                        .with_label("× is not associative: bracket the chain")
-                        .with_note("write (a × b) × c or a × (b × c)"),
-                    );
+                if self.refuse_chains(&[e], e.span, "a definition") {
                     return poison(self);
                 }
                 let Some(id) = self.lower_alone(e) else { return poison(self) };
                 self.bind(pattern, id, &def.names);
             }
             ast::StmtKind::LetSuchThat { name, lhs, rhs } => {
-                let mut ch = Vec::new();
-                lower::chains(lhs, &mut ch);
-                lower::chains(rhs, &mut ch);
-                if !ch.is_empty() {
-                    self.diags.push(
-                        Diagnostic::error(
-                            "ambiguous",
-                            lhs.span.to(rhs.span),
-                            "a definition cannot contain an unbracketed × chain",
-                        )
-                        .with_label("× is not associative: bracket the chain")
-                        .with_note("write (a × b) × c or a × (b × c)"),
-                    );
+                if self.refuse_chains(&[lhs, rhs], lhs.span.to(rhs.span), "a definition") {
                     return poison(self);
                 }
                 let Some(id) = self.such_that(name, lhs, rhs) else { return poison(self) };
@@ -601,6 +578,24 @@ impl<'s> Replayer<'s> {
             }
             _ => unreachable!("only definitions are collected"),
         }
+    }
+
+    /// An unbracketed × chain where only one reading can be in force (`what` is "a definition" or
+    /// "a hypothesis") is an error: picking a grouping would be silent. Whether one was found.
+    fn refuse_chains(&mut self, exprs: &[&ast::Expr], span: Span, what: &str) -> bool {
+        let mut ch = Vec::new();
+        for e in exprs {
+            lower::chains(e, &mut ch);
+        }
+        if ch.is_empty() {
+            return false;
+        }
+        self.diags.push(
+            Diagnostic::error("ambiguous", span, format!("{what} cannot contain an unbracketed × chain"))
+                .with_label("× is not associative: bracket the chain")
+                .with_note("write (a × b) × c or a × (b × c)"),
+        );
+        true
     }
 
     /// Lowers one expression with the first grouping of any chain, moving its errors to the file.
@@ -826,18 +821,7 @@ impl<'s> Replayer<'s> {
             );
             return;
         };
-        let mut ch = Vec::new();
-        lower::chains(lhs, &mut ch);
-        lower::chains(rhs, &mut ch);
-        if !ch.is_empty() {
-            self.diags.push(
-                Diagnostic::error(
-                    "ambiguous",
-                    stmt.span,
-                    "a hypothesis cannot contain an unbracketed × chain",
-                )
-                .with_label("bracket the chain"),
-            );
+        if self.refuse_chains(&[lhs, rhs], stmt.span, "a hypothesis") {
             return;
         }
         let (l, r) = (self.lower_alone(lhs), self.lower_alone(rhs));
