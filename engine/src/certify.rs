@@ -136,16 +136,16 @@ impl Oracle for EngineOracle {
     }
 }
 
-/// The oracle chain: the engine's, then the checker's own small ones.
+/// The oracle chain: the engine's, then the checker's own small one, both within the file's
+/// Gröbner step budget (hostile input must not buy unbounded work through the fallback).
 struct Oracles {
     engine: EngineOracle,
+    fallback: recheck::oracle::Groebner,
 }
 
 impl Oracle for Oracles {
     fn prove(&mut self, generators: &[NPoly], target: &NPoly) -> Option<IdealCertificate> {
-        self.engine
-            .prove(generators, target)
-            .or_else(|| recheck::oracle::Groebner::default().prove(generators, target))
+        self.engine.prove(generators, target).or_else(|| self.fallback.prove(generators, target))
     }
 }
 
@@ -183,7 +183,11 @@ pub fn certify(r: &mut Replay) {
         }
     };
     let Some(ctx) = ctx else { return };
-    let mut oracle = Oracles { engine: EngineOracle { max_steps: r.limits().max_groebner_steps } };
+    let steps = r.limits().max_groebner_steps;
+    let mut oracle = Oracles {
+        engine: EngineOracle { max_steps: steps },
+        fallback: recheck::oracle::Groebner { max_steps: usize::try_from(steps).unwrap_or(usize::MAX) },
+    };
     let mut refused: Vec<Diagnostic> = Vec::new();
     for i in 0..r.items.len() {
         for k in 0..r.items[i].links.len() {

@@ -371,14 +371,17 @@ impl Checker {
     }
 
     fn reduces_to_zero(&mut self, key: Key, real: bool, residuals: &[Poly]) -> Result<bool, BudgetExceeded> {
-        let basis = if real {
-            let r = self.real_basis(key)?;
-            if r.no_real_point.is_some() {
+        let real_basis;
+        let plain;
+        let basis: &GroebnerBasis = if real {
+            real_basis = self.real_basis(key)?;
+            if real_basis.no_real_point.is_some() {
                 return Ok(true);
             }
-            Rc::new(r.basis.clone())
+            &real_basis.basis
         } else {
-            self.cached_basis(key)?
+            plain = self.cached_basis(key)?;
+            &plain
         };
         let mut budget = Budget { steps_left: self.max_steps };
         for r in residuals {

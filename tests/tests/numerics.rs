@@ -763,9 +763,9 @@ fn nalgebra_wrappers_are_relative_eq_to_nalgebra() {
 // ---------------------------------------------------------------------------------------------
 // The proven rounding-error bounds of the generated docs, against the measured errors
 
-/// The proven per-entry bounds (in units of u) of a kernel of `core/src/kernels.rs`.
-fn proven_bounds(name: &str) -> Vec<f64> {
-    let source = include_str!("../../core/src/kernels.rs");
+/// The proven per-entry bounds (in units of u) of kernel `name` declared in `source`, a file of
+/// `core/src/`.
+fn proven_bounds_in(source: &str, name: &str) -> Vec<f64> {
     let core = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../core");
     versor_engine::kernel::kernels_in(source, Some(&core))
         .unwrap()
@@ -774,6 +774,11 @@ fn proven_bounds(name: &str) -> Vec<f64> {
         .find(|k| k.name == name)
         .and_then(|k| k.error_bounds)
         .unwrap_or_else(|| panic!("{name} states a bound"))
+}
+
+/// The proven per-entry bounds (in units of u) of a kernel of `core/src/kernels.rs`.
+fn proven_bounds(name: &str) -> Vec<f64> {
+    proven_bounds_in(include_str!("../../core/src/kernels.rs"), name)
 }
 
 /// Over random inputs in the box [−1, 1]⁴ and on the unit sphere, each entry's absolute error
@@ -833,15 +838,7 @@ fn measured_errors_lie_within_the_proven_bounds_f32() {
 
 /// The proven bounds of the vector-rotation kernels of `core/src/rotate.rs`.
 fn proven_rotate_bounds(name: &str) -> Vec<f64> {
-    let source = include_str!("../../core/src/rotate.rs");
-    let core = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../core");
-    versor_engine::kernel::kernels_in(source, Some(&core))
-        .unwrap()
-        .into_iter()
-        .map(|k| k.unwrap_or_else(|e| panic!("{}", e.error)))
-        .find(|k| k.name == name)
-        .and_then(|k| k.error_bounds)
-        .unwrap_or_else(|| panic!("{name} states a bound"))
+    proven_bounds_in(include_str!("../../core/src/rotate.rs"), name)
 }
 
 /// `v + q0 t + 𝐪 × t` with `t = 2 (𝐪 × v)` (what `rotate_unit` computes) and
