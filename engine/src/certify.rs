@@ -162,8 +162,9 @@ fn claimed(r: &Replay, v: &Verdict) -> Option<Claimed> {
                 .full_point
                 .iter()
                 .zip(&r.vars)
-                .map(|(x, name)| (name.clone(), x.to_big()))
+                .map(|(x, name)| (name.clone(), recheck::quad::Elem { a: x.a.to_big(), b: x.b.to_big() }))
                 .collect::<Vec<_>>(),
+            radicand: f.full_point.iter().find_map(|x| x.d.as_ref()).map(|d| d.to_big()),
         },
         Verdict::Undecided(_) => return None,
     })

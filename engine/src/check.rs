@@ -10,7 +10,8 @@
 use std::collections::HashMap;
 use std::rc::Rc;
 
-use crate::algebra::{Budget, BudgetExceeded, GroebnerBasis, Poly, PolyStyle, Rational, Var, sos};
+use crate::algebra::surd::{Field, Number, Real};
+use crate::algebra::{Budget, BudgetExceeded, GroebnerBasis, Poly, PolyStyle, Var, sos};
 use crate::diag::Span;
 use crate::sample;
 use crate::value::Value;
@@ -100,13 +101,15 @@ pub struct Failure {
     pub hypotheses: Vec<String>,
     /// A point, by variable, where the hypotheses hold, no divisor vanishes and the entry differs
     /// (only the variables that matter: those of the hypotheses, the divisors and both sides).
-    pub point: Vec<(Var, Rational)>,
+    /// Coordinates are rational, or all in one field Q(√d) when the hypotheses have no rational
+    /// point that refutes the claim (√2/2 at gimbal lock).
+    pub point: Vec<(Var, Number)>,
     /// The whole point, one value per symbol (`Var(i)` is `full_point[i]`): a hypothesis as
     /// written may mention symbols that cancel from its polynomials, and the independent check
     /// evaluates it as written.
-    pub full_point: Vec<Rational>,
-    pub lhs_value: Rational,
-    pub rhs_value: Rational,
+    pub full_point: Vec<Number>,
+    pub lhs_value: Number,
+    pub rhs_value: Number,
 }
 
 /// Names the test behind an undecided verdict's certificate (reports and tests look for it).
@@ -522,8 +525,9 @@ impl Checker {
         let nonzero: Vec<&Poly> = hyps.iter().flat_map(|h| h.divisors.iter()).chain(divisors).collect();
         let nvars = self.nvars;
         let mut found = None;
-        let mut accept = |p: &[Rational]| {
-            if nonzero.iter().any(|d| d.eval(p).is_zero()) || generators.iter().any(|g| !g.eval(p).is_zero())
+        let mut accept = |f: &Field, p: &[Real]| {
+            if nonzero.iter().any(|d| f.eval(d, p).is_zero())
+                || generators.iter().any(|g| !f.eval(g, p).is_zero())
             {
                 return false;
             }
@@ -531,29 +535,27 @@ impl Checker {
                 if r.is_zero() {
                     continue;
                 }
-                let (Some(a), Some(b)) = (lhs.eval_entry(i, p), rhs.eval_entry(i, p)) else {
+                let side = |v: &Value| f.div(&f.eval(&v.num[i], p), &f.eval(&v.den, p));
+                let (Some(a), Some(b)) = (side(lhs), side(rhs)) else {
                     return false; // a denominator vanishes here
                 };
                 if a != b {
-                    found = Some((i, a, b));
+                    found = Some((i, f.number(&a), f.number(&b)));
                     return true;
                 }
             }
             false
         };
         let mut point = sample::find_point(&generators, nvars, 48, &mut accept);
-        if point.is_none() && !basis.derived.is_empty() {
-            // The real argument pinned some variables (q1 = q2 = q3 = 0 on the unit sphere with
-            // q0 = 1): sample on the closed basis, whose shapes are simpler. It may mention
-            // Rabinowitsch variables, which the sampler then solves for as well.
+        if point.is_none() {
+            // Sample on the (real-closed) basis, whose shapes are often simpler: it eliminates
+            // (c² + s² = 1 and c² = s² give c² = s² = 1/2 at gimbal lock), and the real argument
+            // may have pinned variables (q1 = q2 = q3 = 0 on the unit sphere with q0 = 1). It may
+            // mention Rabinowitsch variables, which the sampler then solves for as well.
             let polys = basis.basis.polys();
             let width =
                 polys.iter().filter_map(Poly::max_var).map(|v| usize::from(v.0) + 1).max().unwrap_or(0);
-            point =
-                sample::find_point(polys, width.max(nvars), 48, &mut |p| accept(&p[..nvars])).map(|mut p| {
-                    p.truncate(nvars);
-                    p
-                });
+            point = sample::find_point(polys, width.max(nvars), 48, &mut |f, p| accept(f, &p[..nvars]));
         }
         let (Some(point), Some((i, a, b))) = (point, found) else {
             let first = reduced.iter().position(|r| !r.is_zero()).unwrap_or(0);
@@ -597,8 +599,11 @@ impl Checker {
             entry_index: i,
             residual: shown,
             hypotheses: self.labels(all),
-            point: used.into_iter().map(|v| (v, point[v.0 as usize].clone())).collect(),
-            full_point: point,
+            point: used
+                .into_iter()
+                .map(|v| (v, point.field.number(&point.values[usize::from(v.0)])))
+                .collect(),
+            full_point: point.values[..nvars].iter().map(|x| point.field.number(x)).collect(),
             lhs_value: a,
             rhs_value: b,
         }))
@@ -620,7 +625,13 @@ pub fn show(p: &Poly, style: PolyStyle, names: &[String]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algebra::Rational;
     use crate::value::Shape;
+
+    /// The rational value of a reported coordinate (these tests' hypotheses have rational points).
+    fn rat(x: &Number) -> Rational {
+        x.as_rational().expect("a rational coordinate").clone()
+    }
 
     fn v(i: u16) -> Poly {
         Poly::var(Var(i))
@@ -669,8 +680,8 @@ mod tests {
             hypotheses: vec!["C".into()],
             point: vec![],
             full_point: vec![],
-            lhs_value: Rational::new(1, 1).unwrap(),
-            rhs_value: Rational::new(0, 1).unwrap(),
+            lhs_value: Rational::new(1, 1).unwrap().into(),
+            rhs_value: Rational::new(0, 1).unwrap().into(),
         }));
         let under = Verdict::HoldsUnder(vec!["A".into(), "B".into()]);
         let undecided = Verdict::Undecided("why".into());
@@ -733,10 +744,10 @@ mod tests {
         assert_eq!(f.residual, x.sub(&y));
         let mut point = vec![Rational::new(0, 1).unwrap(); 3];
         for (var, value) in &f.point {
-            point[var.0 as usize] = value.clone();
+            point[var.0 as usize] = rat(value);
         }
         assert!(circle.eval(&point).is_zero(), "the point is on the circle");
-        assert_eq!((x.eval(&point), y.eval(&point)), (f.lhs_value.clone(), f.rhs_value.clone()));
+        assert_eq!((x.eval(&point), y.eval(&point)), (rat(&f.lhs_value), rat(&f.rhs_value)));
         assert_ne!(f.lhs_value, f.rhs_value);
     }
 
@@ -825,7 +836,7 @@ mod tests {
         assert_eq!(verdict(&mut ch, v(1), c(0)), Verdict::HoldsUnder(vec!["D".into()]));
         // And a false claim is refuted at a point off x = 1.
         let Verdict::Fails(f) = verdict(&mut ch, v(0), c(1)) else { panic!("x = 1 is excluded") };
-        let x = f.point.iter().find(|(var, _)| *var == Var(0)).map(|(_, x)| x.clone());
+        let x = f.point.iter().find(|(var, _)| *var == Var(0)).map(|(_, x)| rat(x));
         assert_ne!(x, Some(Rational::one()));
     }
 
@@ -876,7 +887,10 @@ mod tests {
         );
         // And a false one fails on the point the hypotheses fix.
         let Verdict::Fails(f) = verdict(&mut ch, v(3), c(4)) else { panic!("v3 = 3") };
-        assert_eq!((f.lhs_value, f.rhs_value), (Rational::new(3, 1).unwrap(), Rational::new(4, 1).unwrap()));
+        assert_eq!(
+            (rat(&f.lhs_value), rat(&f.rhs_value)),
+            (Rational::new(3, 1).unwrap(), Rational::new(4, 1).unwrap())
+        );
     }
 
     #[test]
@@ -900,7 +914,7 @@ mod tests {
         assert_eq!(f.hypotheses, ["C".to_string(), "Z".to_string()]);
         let mut point = vec![Rational::new(0, 1).unwrap(); 3];
         for (var, value) in &f.point {
-            point[var.0 as usize] = value.clone();
+            point[var.0 as usize] = rat(value);
         }
         for h in ch.hypotheses() {
             assert!(h.generators.iter().all(|g| g.eval(&point).is_zero()), "violates ({})", h.label);
@@ -908,15 +922,33 @@ mod tests {
     }
 
     #[test]
-    fn without_a_rational_point_the_verdict_is_undecided_and_names_the_entry() {
-        // x² + y² = 3 has real points but no rational one: a false claim under it is undecided
-        // (false over ℂ, not decided over ℝ), never "holds".
+    fn without_a_rational_point_the_claim_fails_at_an_irrational_one() {
+        // x² + y² = 3 has real points but no rational one: x = 0 fails at a point of Q(√d).
         let mut ch = Checker::new(10_000, 2);
-        ch.assume_ok(hyp("I", vec![v(0).mul(&v(0)).add(&v(1).mul(&v(1))).sub(&c(3))]));
+        let circle = v(0).mul(&v(0)).add(&v(1).mul(&v(1))).sub(&c(3));
+        ch.assume_ok(hyp("I", vec![circle.clone()]));
         let lhs = Value::new(Shape::Vector, vec![c(0), v(0), c(0)]);
         let rhs = Value::new(Shape::Vector, vec![c(0), c(0), c(0)]);
         let residuals: Vec<Poly> = lhs.num.iter().zip(&rhs.num).map(|(a, b)| a.sub(b)).collect();
-        let Verdict::Undecided(why) = ch.check(&lhs, &rhs, &residuals) else { panic!("no point exists") };
+        let Verdict::Fails(f) = ch.check(&lhs, &rhs, &residuals) else { panic!("a real point exists") };
+        assert_eq!(f.entry, Shape::Vector.entry_name(1));
+        let d = f.full_point.iter().find_map(|x| x.d.clone()).expect("an irrational coordinate");
+        let field = Field::with_sqrt(d).expect("a real quadratic field");
+        let at: Vec<Real> = f.full_point.iter().map(|x| Real { a: x.a.clone(), b: x.b.clone() }).collect();
+        assert!(field.eval(&circle, &at).is_zero(), "the point is on the circle: {:?}", f.full_point);
+        assert!(!f.lhs_value.is_zero() && f.rhs_value.is_zero());
+    }
+
+    #[test]
+    fn without_a_point_the_verdict_is_undecided_and_names_the_entry() {
+        // x³ = 2 has one real point, ∛2, which the sampler cannot write: x = 0 is undecided
+        // (false over ℂ, not decided over ℝ), never "holds".
+        let mut ch = Checker::new(10_000, 1);
+        ch.assume_ok(hyp("I", vec![v(0).mul(&v(0)).mul(&v(0)).sub(&c(2))]));
+        let lhs = Value::new(Shape::Vector, vec![c(0), v(0), c(0)]);
+        let rhs = Value::new(Shape::Vector, vec![c(0), c(0), c(0)]);
+        let residuals: Vec<Poly> = lhs.num.iter().zip(&rhs.num).map(|(a, b)| a.sub(b)).collect();
+        let Verdict::Undecided(why) = ch.check(&lhs, &rhs, &residuals) else { panic!("no point is found") };
         assert!(why.starts_with(&Shape::Vector.entry_name(1)), "{why}");
         assert!(why.contains("not in the radical") && why.contains(RADICAL_TEST), "{why}");
         assert!(why.contains("over the reals not decided") && !why.contains("the claim is false"), "{why}");
@@ -925,15 +957,16 @@ mod tests {
     #[test]
     fn the_radical_test_tells_false_claims_from_true_ones_without_rational_points() {
         // 2 x² = 1 has no rational point. There x² = 1/2 holds by ideal membership, and x = 0 is
-        // false at both (irrational) points. Under (2 x² − 1)² = 0, x² = 1/2 is still true at
-        // every point, but only a power of its residual is in the ideal.
+        // false at both (irrational) points, ±√2/2. Under (2 x² − 1)² = 0, x² = 1/2 is still
+        // true at every point, but only a power of its residual is in the ideal.
         let half = Poly::constant(Rational::new(1, 2).unwrap());
         let h = v(0).mul(&v(0)).scale(&Rational::new(2, 1).unwrap()).sub(&c(1));
         let mut ch = Checker::new(10_000, 1);
         ch.assume_ok(hyp("H", vec![h.clone()]));
         assert_eq!(verdict(&mut ch, v(0).mul(&v(0)), half.clone()), Verdict::HoldsUnder(vec!["H".into()]));
-        let Verdict::Undecided(why) = verdict(&mut ch, v(0), c(0)) else { panic!("irrational points") };
-        assert!(why.contains("not in the radical"), "{why}");
+        let Verdict::Fails(f) = verdict(&mut ch, v(0), c(0)) else { panic!("x = ±√2/2") };
+        let shown = f.lhs_value.to_string();
+        assert!(shown == "√2/2" || shown == "−√2/2", "{shown}");
         let mut ch = Checker::new(10_000, 1);
         ch.assume_ok(hyp("H2", vec![h.mul(&h)]));
         let Verdict::Undecided(why) = verdict(&mut ch, v(0).mul(&v(0)), half) else {

@@ -5,6 +5,7 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use versor_engine::Limits;
 use versor_engine::recheck::oracle::{Division, Groebner};
+use versor_engine::recheck::quad::Elem;
 use versor_engine::recheck::{
     Certificate, Claimed, Context, Fact, IdealCertificate, NPoly, Oracle, rabinowitsch_name,
 };
@@ -52,7 +53,15 @@ fn check(
 }
 
 fn fails(entry: usize, point: &[(&str, i64)]) -> Claimed {
-    Claimed::Fails { entry, point: point.iter().map(|(n, x)| (n.to_string(), q(*x, 1))).collect() }
+    Claimed::Fails {
+        entry,
+        point: point.iter().map(|(n, x)| (n.to_string(), el(q(*x, 1)))).collect(),
+        radicand: None,
+    }
+}
+
+fn el(a: BigRational) -> Elem {
+    Elem::rational(a)
 }
 
 fn under(labels: &[&str]) -> Claimed {
@@ -234,9 +243,9 @@ fn hypothesis_divisors_restrict_the_points_and_give_rabinowitsch_generators() {
     let err = check(src, "R.3", 0, &[], fails(0, &[("x", 0), ("y", 0)])).unwrap_err();
     assert!(err.contains("divisor of (R.1)"), "{err}");
     // The point cannot set the fresh variable itself.
-    let mut point = vec![("x".to_string(), q(0, 1)), ("y".to_string(), q(1, 1))];
-    point.push((t, q(1, 1)));
-    assert!(check(src, "R.3", 0, &[], Claimed::Fails { entry: 0, point }).is_err());
+    let mut point = vec![("x".to_string(), el(q(0, 1))), ("y".to_string(), el(q(1, 1)))];
+    point.push((t, el(q(1, 1))));
+    assert!(check(src, "R.3", 0, &[], Claimed::Fails { entry: 0, point, radicand: None }).is_err());
 }
 
 #[test]
@@ -345,7 +354,7 @@ fn certificates_serialise_as_strings() {
         "P.1",
         0,
         &[],
-        Claimed::Fails { entry: 0, point: vec![("x".into(), q(1, 3))] },
+        Claimed::Fails { entry: 0, point: vec![("x".into(), el(q(1, 3)))], radicand: None },
     )
     .unwrap();
     assert!(serde_json::to_string(&point).unwrap().contains("1/3"));
@@ -446,4 +455,29 @@ fn the_replay_corpus_never_panics_the_rechecker() {
         links += outcome.unwrap_or_else(|_| panic!("{} panicked the re-checker", path.display()));
     }
     assert!(links > 100, "{links} links");
+}
+
+#[test]
+fn points_in_a_quadratic_field_are_checked_exactly() {
+    // At gimbal lock c = s = ±√2/2: no rational point, but an exact one in Q(√2).
+    let src = "symbols c s\n(G.1) assume c^2 + s^2 = 1\n(G.2) assume c = s\n(G.3) c = 0\n";
+    let half_root = |sign: i64| Elem { a: q(0, 1), b: q(sign, 2) };
+    let at = |c: Elem, s: Elem, d: i64| Claimed::Fails {
+        entry: 0,
+        point: vec![("c".to_string(), c), ("s".to_string(), s)],
+        radicand: Some(q(d, 1)),
+    };
+    let cert = check(src, "G.3", 0, &[], at(half_root(1), half_root(1), 2)).expect("fails at √2/2");
+    let json = serde_json::to_string(&cert).unwrap();
+    assert!(json.contains("√2"), "{json}");
+    // √4 = 2 is rational: a + b√4 = 0 would not mean a = b = 0, so the radicand is refused.
+    let err = check(src, "G.3", 0, &[], at(half_root(1), half_root(1), 4)).unwrap_err();
+    assert!(err.contains("square"), "{err}");
+    // In Q(√3) the same coordinates are off the circle; with opposite signs off c = s.
+    let err = check(src, "G.3", 0, &[], at(half_root(1), half_root(1), 3)).unwrap_err();
+    assert!(err.contains("(G.1)"), "{err}");
+    let err = check(src, "G.3", 0, &[], at(half_root(1), half_root(-1), 2)).unwrap_err();
+    assert!(err.contains("(G.2)"), "{err}");
+    // A negative radicand would not be a real point.
+    assert!(check(src, "G.3", 0, &[], at(half_root(1), half_root(1), -2)).is_err());
 }

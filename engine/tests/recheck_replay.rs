@@ -6,6 +6,7 @@ use std::time::Instant;
 use versor_engine::check::Verdict;
 use versor_engine::lower;
 use versor_engine::recheck::oracle::{Division, Groebner};
+use versor_engine::recheck::quad::Elem;
 use versor_engine::recheck::{Claimed, Context};
 use versor_engine::syntax::ast;
 use versor_engine::{Limits, Replay, replay};
@@ -56,8 +57,11 @@ fn verdicts(r: &Replay) -> Vec<Job> {
                         point: f
                             .point
                             .iter()
-                            .map(|(v, x)| (r.var_name(*v).to_string(), x.to_big()))
+                            .map(|(v, x)| {
+                                (r.var_name(*v).to_string(), Elem { a: x.a.to_big(), b: x.b.to_big() })
+                            })
                             .collect(),
+                        radicand: f.full_point.iter().find_map(|x| x.d.as_ref()).map(|d| d.to_big()),
                     },
                     Verdict::Undecided(_) => continue,
                 };
@@ -79,7 +83,7 @@ fn recheck_file(name: &str, source: &str) -> usize {
         ctx.check_link(*i, *w, picks, claimed, &mut Groebner::default())
             .unwrap_or_else(|e| panic!("{at}: refused: {e}"));
         if matches!(claimed, Claimed::Holds | Claimed::HoldsUnder(_)) {
-            let other = Claimed::Fails { entry: 0, point: Vec::new() };
+            let other = Claimed::Fails { entry: 0, point: Vec::new(), radicand: None };
             assert!(ctx.check_link(*i, *w, picks, &other, &mut Division::default()).is_err(), "{at}");
         }
         if matches!(claimed, Claimed::HoldsUnder(_) | Claimed::Fails { .. }) {

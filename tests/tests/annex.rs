@@ -257,14 +257,14 @@ fn every_single_mutation_of_a38_is_caught_or_is_a_true_identity() {
                     f.point
                         .iter()
                         .find(|(v, _)| r.var_name(*v) == name)
-                        .map(|(_, x)| x.clone())
+                        .map(|(_, x)| x.as_rational().expect("the unit sphere has rational points").clone())
                         .unwrap_or_else(Rational::zero)
                 };
                 let q = [value("q0"), value("q1"), value("q2"), value("q3")];
                 let truth = rotation(&q);
                 let (i, j) = (f.entry_index / 3, f.entry_index % 3);
-                assert_eq!(f.lhs_value, truth[i][j], "{desc}: the lhs of (A.38) is R");
-                assert_ne!(f.rhs_value, truth[i][j], "{desc}: not a counterexample");
+                assert_eq!(f.lhs_value.as_rational(), Some(&truth[i][j]), "{desc}: the lhs of (A.38) is R");
+                assert_ne!(f.rhs_value.as_rational(), Some(&truth[i][j]), "{desc}: not a counterexample");
                 assert!(f.entry.starts_with("entry ("), "{desc}: {}", f.entry);
                 assert!(!f.residual.is_zero(), "{desc}");
                 caught += 1;

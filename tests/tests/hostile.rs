@@ -131,10 +131,66 @@ fn an_implied_hypothesis_is_warned() {
 
 #[test]
 fn complex_only_refutations_are_not_called_false() {
-    // 2 x² = 1 has real points (±1/√2) but no rational one.
-    let r = run("symbols x\n(H.1) assume 2 x² = 1\n(C.1) x = 0\n");
-    let Some(Verdict::Undecided(why)) = verdict(&r, "C.1") else { panic!("no rational point") };
+    // x³ = 2 has one real point, ∛2, which no counterexample here can write.
+    let r = run("symbols x\n(H.1) assume x³ = 2\n(C.1) x = 0\n");
+    let Some(Verdict::Undecided(why)) = verdict(&r, "C.1") else { panic!("no point is found") };
     assert!(why.contains("over the reals not decided") && !why.contains("the claim is false"), "{why}");
+}
+
+/// The counterexample of a failing claim, re-evaluated by hand: every coordinate of one field.
+fn failure<'r>(r: &'r Replay, label: &str) -> &'r versor_engine::check::Failure {
+    match verdict(r, label) {
+        Some(Verdict::Fails(f)) => f,
+        v => panic!("({label}) must fail: {v:?}"),
+    }
+}
+
+#[test]
+fn refutations_at_irrational_real_points() {
+    // At gimbal lock c = s on the unit circle: c = s = ±√2/2, no rational point at all. A
+    // false claim there fails at an exact point of Q(√2), which the re-check confirms.
+    let r =
+        run("symbols c s\n(H.1) assume c² + s² = 1\n(H.2) assume c = s\n(C.1) c² = 1/3\n(C.2) 2 c² = 1\n");
+    let f = failure(&r, "C.1");
+    assert!(f.point.iter().all(|(_, x)| x.d.as_ref().is_some_and(|d| d.to_string() == "2")), "{:?}", f.point);
+    assert_eq!(f.lhs_value.to_string(), "1/2");
+    assert_eq!(verdict(&r, "C.2"), Some(&Verdict::HoldsUnder(vec!["H.1".into(), "H.2".into()])));
+    let link = &r.item("C.1").unwrap().links[0];
+    assert!(!link.certificates.is_empty() && link.certificates.iter().all(Option::is_some), "re-checked");
+    assert!(r.diagnostics.iter().all(|d| d.code != "internal"), "{:#?}", r.diagnostics);
+    let text = versor_engine::report::text::render(&r, false);
+    assert!(text.contains("√2/2"), "{text}");
+    // 2 x² = 1 likewise (its points are ±√2/2).
+    let r = run("symbols x\n(H.1) assume 2 x² = 1\n(C.1) x = 0\n");
+    let shown = failure(&r, "C.1").lhs_value.to_string();
+    assert!(shown == "√2/2" || shown == "−√2/2", "{shown}");
+}
+
+#[test]
+fn refutations_do_not_depend_on_order_unused_symbols_or_unrelated_hypotheses() {
+    let unit = "(H.1) assume q0² + q1² + q2² + q3² = 1\n";
+    let tie = "(H.2) assume q1 = q2\n";
+    for (first, second) in [(unit, tie), (tie, unit)] {
+        for extra in ["", "symbols a b c d e f\n(H.3) assume a² = 0\n"] {
+            let src = format!("symbols q0 q1 q2 q3\n{extra}{first}{second}(C.1) q0 = q1 + q3\n");
+            let r = run(&src);
+            let f = failure(&r, "C.1");
+            assert!(f.point.iter().all(|(_, x)| x.as_rational().is_some()), "a rational point exists: {src}");
+        }
+    }
+    // Nine half-angle hypotheses of an Euler derivation: c = h² − k², s = 2 h k, h² + k² = 1
+    // for three angles, written in an order that defines before it constrains.
+    let mut src = String::from("symbols c1 s1 h1 k1 c2 s2 h2 k2 c3 s3 h3 k3\n");
+    for i in 1..=3 {
+        src.push_str(&format!("(D.{i}) assume c{i} = h{i}² − k{i}²\n(S.{i}) assume s{i} = 2 h{i} k{i}\n"));
+    }
+    for i in 1..=3 {
+        src.push_str(&format!("(U.{i}) assume h{i}² + k{i}² = 1\n"));
+    }
+    src.push_str("(C.1) c1² + s1² = 1\n(C.2) c1 s2 = s3 c2\n");
+    let r = run(&src);
+    assert_eq!(verdict(&r, "C.1").map(Verdict::holds), Some(true), "{:?}", verdict(&r, "C.1"));
+    failure(&r, "C.2");
 }
 
 #[test]
@@ -202,4 +258,14 @@ fn let_such_that_is_refused_when_it_is_not_a_linear_map_or_picks_a_grouping() {
     let r = run(&format!("{v}let M such that 𝐚 × 𝐛 × 𝐯 = M 𝐯\n(C.1) M 𝐯 = (𝐚 × 𝐛) × 𝐯\n"));
     assert!(r.diagnostics.iter().any(|d| d.is_error() && d.code == "ambiguous"), "{:#?}", r.diagnostics);
     assert!(!r.verified());
+}
+
+#[test]
+fn gimbal_lock_refutations_solve_through_the_basis() {
+    // cos(pitch) = c² − s² = 0 on the circle: neither hypothesis alone has the point; their
+    // basis (c² = s² = 1/2) does. The false claim fails at c, s = ±√2/2.
+    let r = run("symbols c s\n(H.1) assume c² + s² = 1\n(H.2) assume c² − s² = 0\n(C.1) c s = 1/2\n");
+    let f = failure(&r, "C.1");
+    assert!(f.full_point.iter().all(|x| x.as_rational().is_none()), "{:?}", f.full_point);
+    assert!(r.diagnostics.iter().all(|d| d.code != "internal"), "{:#?}", r.diagnostics);
 }

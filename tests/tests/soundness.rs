@@ -4,13 +4,13 @@
 //! subscript, drops or doubles a factor 2, exchanges the operands of ∘ or ×, and replays the file.
 //! Each mutant must be *caught* (its claim fails, with a counterexample), *equivalent* (the engine
 //! proves the mutated claim true: listed, and cross-checked in floating point when it holds
-//! identically), *unviable* (it no longer parses or type-checks, which also stops it), or, where
-//! the hypotheses have no rational point, *refuted* by the radical test. Any other undecided
-//! mutant is an escape.
+//! identically), or *unviable* (it no longer parses or type-checks, which also stops it). Where the
+//! hypotheses have no rational point (gimbal lock), a caught mutant fails at a point of Q(√d).
+//! An undecided mutant is an escape, even one the radical test shows false over ℂ.
 //!
-//! Every mutant of every claim runs, in CI too (about 2,200 replays, ~10 s in a debug build).
+//! Every mutant of every claim runs, in CI too (about 2,200 replays, each re-checked
+//! independently: a few minutes in a debug build).
 
-use versor_engine::algebra::Rational;
 use versor_engine::check::Verdict;
 use versor_engine::replay::Replay;
 use versor_engine::{ANNEX_A, Limits, replay};
@@ -87,7 +87,10 @@ struct Tally {
     total: usize,
     caught: usize,
     equivalent: Vec<String>,
-    /// Proved false by the radical test where the hypotheses have no rational point.
+    /// Caught at a point with irrational coordinates (in Q(√d)), where the hypotheses have no
+    /// rational point that refutes the mutant (gimbal lock: cos²(θ/2) = 1/2).
+    irrational: usize,
+    /// Proved false over ℂ by the radical test, with no real point found: must stay empty.
     refuted: Vec<String>,
     unviable: usize,
 }
@@ -136,16 +139,17 @@ fn run(name: &str, source: &str) -> Tally {
             match worst {
                 Verdict::Fails(f) => {
                     assert_ne!(f.lhs_value, f.rhs_value, "({label}) {desc}: not a counterexample");
-                    let _: &Rational = &f.lhs_value;
                     t.caught += 1;
+                    if f.full_point.iter().any(|x| x.as_rational().is_none()) {
+                        t.irrational += 1;
+                    }
                 }
                 v @ (Verdict::Holds | Verdict::HoldsUnder(_)) => {
                     assert!(numerically_equal(&r, &label), "({label}) {desc}: proved, but numerically false");
                     t.equivalent
                         .push(format!("({label}) {desc}: {}", versor_engine::report::verdict_word(v)));
                 }
-                // No rational point satisfies the hypotheses (gimbal lock: cos²(θ/2) = 1/2), so no
-                // exact counterexample exists; the radical test still proves the mutant false.
+                // The radical test proves the mutant false over ℂ, but no real point was found.
                 Verdict::Undecided(why) if why.contains("not in the radical") => {
                     t.refuted.push(format!("({label}) {desc}"));
                 }
@@ -159,9 +163,10 @@ fn run(name: &str, source: &str) -> Tally {
 impl Tally {
     fn counts(&self) -> String {
         format!(
-            "{} generated, {} caught, {} refuted without a rational point, {} equivalent, {} unviable",
+            "{} generated, {} caught ({} at an irrational point), {} refuted without a real point, {} equivalent, {} unviable",
             self.total,
             self.caught,
+            self.irrational,
             self.refuted.len(),
             self.equivalent.len(),
             self.unviable
@@ -175,7 +180,7 @@ impl Tally {
             eprintln!("  equivalent: {name} {e}");
         }
         for e in &self.refuted {
-            eprintln!("  refuted without a rational point: {name} {e}");
+            eprintln!("  refuted without a real point: {name} {e}");
         }
     }
 }
@@ -201,10 +206,12 @@ fn every_claim_of_the_convention_files_rejects_its_mutants() {
         let source = std::fs::read_to_string(&path).unwrap();
         let t = run(&name, &source);
         t.print(&name);
-        assert_eq!(t.caught + t.refuted.len() + t.equivalent.len() + t.unviable, t.total);
+        assert!(t.refuted.is_empty(), "{name}: every false mutant fails at a real point: {t:?}");
+        assert_eq!(t.caught + t.equivalent.len() + t.unviable, t.total);
         assert!(t.total > 0 && t.caught * 2 > t.total, "{name}: most mutants must be caught: {t:?}");
         sum.total += t.total;
         sum.caught += t.caught;
+        sum.irrational += t.irrational;
         sum.unviable += t.unviable;
         sum.equivalent.extend(t.equivalent);
         sum.refuted.extend(t.refuted);

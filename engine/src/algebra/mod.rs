@@ -9,6 +9,7 @@ pub mod monomial;
 pub mod poly;
 pub mod rational;
 pub mod sos;
+pub mod surd;
 
 pub use groebner::{Budget, BudgetExceeded, GroebnerBasis};
 pub use monomial::{Monomial, Var};

@@ -18,6 +18,7 @@ pub mod cert;
 pub mod eval;
 pub mod npoly;
 pub mod oracle;
+pub mod quad;
 pub mod rat;
 pub mod val;
 
@@ -26,7 +27,6 @@ use std::collections::{HashMap, HashSet};
 use std::rc::Rc;
 
 use num_rational::BigRational;
-use num_traits::{One, Zero};
 
 pub use cert::{Fact, IdealCertificate, Oracle, verify};
 use eval::{Eval, Evaluated, Kind, Lookup, Names, Val};
@@ -41,10 +41,12 @@ pub enum Claimed {
     Holds,
     /// Holds under the hypotheses with these labels (as written, without parentheses).
     HoldsUnder(Vec<String>),
-    /// Entry `entry` of the two sides differs at `point` (values of the user's symbols).
+    /// Entry `entry` of the two sides differs at `point` (values of the user's symbols, each
+    /// a + b√d for the one `radicand` d; b = 0 and no radicand for a rational point).
     Fails {
         entry: usize,
-        point: Vec<(String, BigRational)>,
+        point: Vec<(String, quad::Elem)>,
+        radicand: Option<BigRational>,
     },
 }
 
@@ -410,10 +412,14 @@ impl<'f> Context<'f> {
                 }
                 Ok(Certificate::Ideal { divisors, entries })
             }
-            Claimed::Fails { entry, point } => self.check_point(stmt, &l, &r, &divisors, *entry, point),
+            Claimed::Fails { entry, point, radicand } => {
+                let field = quad::Field::new(radicand.as_ref())?;
+                self.check_point(stmt, &l, &r, &divisors, *entry, point, &field)
+            }
         }
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn check_point(
         &self,
         stmt: usize,
@@ -421,12 +427,13 @@ impl<'f> Context<'f> {
         r: &Val,
         divisors: &[NPoly],
         entry: usize,
-        point: &[(String, BigRational)],
+        point: &[(String, quad::Elem)],
+        k: &quad::Field,
     ) -> Result<Certificate, String> {
         if entry >= l.kind.len() {
             return Err(format!("entry {entry} does not exist in a {:?}", l.kind));
         }
-        let mut at: HashMap<String, BigRational> = HashMap::new();
+        let mut at: HashMap<String, quad::Elem> = HashMap::new();
         for (name, x) in point {
             if !self.symbols.contains(name) {
                 return Err(format!("`{name}` in the point is not a symbol"));
@@ -454,31 +461,34 @@ impl<'f> Context<'f> {
         }
         for h in &hyps {
             for (t, d) in &h.ts {
-                let dv = d.eval(&at)?;
-                if dv.is_zero() {
+                let dv = d.eval_in(k, &at)?;
+                let Some(inv) = k.recip(&dv) else {
                     return Err(format!("a divisor of ({}), {d}, is zero at the point", h.label));
-                }
-                at.insert(t.clone(), BigRational::one() / dv);
+                };
+                at.insert(t.clone(), inv);
             }
             for g in &h.generators {
-                if !g.eval(&at)?.is_zero() {
+                if !g.eval_in(k, &at)?.is_zero() {
                     return Err(format!("the point is not on ({}): {g} is not zero there", h.label));
                 }
             }
         }
         for d in divisors.iter().chain([&l.den, &r.den]) {
-            if d.eval(&at)?.is_zero() {
+            if d.eval_in(k, &at)?.is_zero() {
                 return Err(format!("the claim's divisor {d} is zero at the point"));
             }
         }
-        let a = l.num[entry].eval(&at)? / l.den.eval(&at)?;
-        let b = r.num[entry].eval(&at)? / r.den.eval(&at)?;
+        let side = |v: &Val| -> Result<quad::Elem, String> {
+            let den = k.recip(&v.den.eval_in(k, &at)?).ok_or("a side's denominator is zero at the point")?;
+            Ok(k.mul(&v.num[entry].eval_in(k, &at)?, &den))
+        };
+        let (a, b) = (side(l)?, side(r)?);
         if a == b {
-            return Err(format!("the two sides of entry {entry} agree at the point (both {a})"));
+            return Err(format!("the two sides of entry {entry} agree at the point (both {})", k.show(&a)));
         }
-        let mut shown: Vec<(String, String)> = at.iter().map(|(n, x)| (n.clone(), x.to_string())).collect();
+        let mut shown: Vec<(String, String)> = at.iter().map(|(n, x)| (n.clone(), k.show(x))).collect();
         shown.sort();
-        Ok(Certificate::Point { entry, point: shown, lhs: a.to_string(), rhs: b.to_string() })
+        Ok(Certificate::Point { entry, point: shown, lhs: k.show(&a), rhs: k.show(&b) })
     }
 }
 

@@ -357,6 +357,29 @@ impl NPoly {
     }
 }
 
+impl NPoly {
+    /// The value at a point in Q or Q(√d); a symbol without a value is an error naming it.
+    pub fn eval_in(
+        &self,
+        k: &super::quad::Field,
+        point: &HashMap<String, super::quad::Elem>,
+    ) -> Result<super::quad::Elem, String> {
+        let mut sum = super::quad::Elem::rational(BigRational::zero());
+        for (m, c) in &self.terms {
+            let mut t = super::quad::Elem::rational(c.to_big());
+            for (s, e) in m.factors() {
+                let name = s.name();
+                let Some(x) = point.get(&*name) else {
+                    return Err(format!("the point gives no value for `{name}`"));
+                };
+                t = k.mul(&t, &k.pow(x, *e));
+            }
+            sum = k.add(&sum, &t);
+        }
+        Ok(sum)
+    }
+}
+
 impl fmt::Display for NPoly {
     /// `2*q0^2*q1 - 1/2*x'0 + 3`: the factors of a monomial by name, the monomials by name
     /// (compared as lists of `(name, exponent)`), highest first; `0` for zero.
