@@ -50,11 +50,16 @@ enum Command {
         #[arg(long, default_value = "pub fn rotation(q: [f64; 4]) -> [[f64; 3]; 3];")]
         signature: String,
     },
-    /// Render a derivation as Markdown with math: every equation, its verdict, the errata.
+    /// Render a derivation as Markdown with math, or as one standalone HTML page with MathML:
+    /// every equation, its verdict, the errata.
     ///
-    /// Without FILE: `docs/derivation.md` for the embedded annex, with the generated kernels.
+    /// Without FILE: `docs/derivation.md` (or `.html`) for the embedded annex, with the kernels.
     Doc {
         file: Option<PathBuf>,
+        /// markdown, html (standalone, MathML, no script), or rustdoc (the annex's HTML fragment
+        /// that the crate's rustdoc page includes).
+        #[arg(long, value_enum, default_value_t = DocFormat::Markdown)]
+        format: DocFormat,
         /// Write to this file instead of standard output.
         #[arg(long, short)]
         output: Option<PathBuf>,
@@ -72,6 +77,13 @@ use versor::docgen::KERNELS_RS;
 enum Format {
     Text,
     Json,
+}
+
+#[derive(Clone, Copy, PartialEq, ValueEnum)]
+enum DocFormat {
+    Markdown,
+    Html,
+    Rustdoc,
 }
 
 fn main() -> ExitCode {
@@ -228,15 +240,27 @@ fn run(command: Command) -> Result<ExitCode, String> {
             }
             Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
         }
-        Command::Doc { file, output, expand, limits } => {
+        Command::Doc { file, format, output, expand, limits } => {
+            use versor::docgen;
             let limits = parse_limits(&limits)?;
-            let (text, verified) = match &file {
-                None => (versor::docgen::annex_document(), true),
-                Some(path) => {
+            let (text, verified) = match (&file, format) {
+                (None, DocFormat::Markdown) => (docgen::annex_document(), true),
+                (None, DocFormat::Html) => (docgen::annex_html(), true),
+                (None, DocFormat::Rustdoc) => (docgen::annex_rustdoc(), true),
+                (Some(_), DocFormat::Rustdoc) => {
+                    return Err("`--format rustdoc` renders the embedded annex only; use `--format html` for a file"
+                        .to_string());
+                }
+                (Some(path), format) => {
                     let source = versor_engine::read_source(path, &limits)?;
                     let name = path.display().to_string();
                     let verified = versor_engine::replay(&name, &source, &limits).verified();
-                    (versor::docgen::document(&name, &source, &limits, expand), verified)
+                    let doc = if format == DocFormat::Html {
+                        docgen::document_html(&name, &source, &limits, expand)
+                    } else {
+                        docgen::document(&name, &source, &limits, expand)
+                    };
+                    (doc, verified)
                 }
             };
             match output {

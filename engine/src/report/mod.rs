@@ -1,10 +1,13 @@
-//! Verdicts → reports: plain text for the terminal, JSON for machines, Markdown for readers.
+//! Verdicts → reports: plain text for the terminal, JSON for machines, Markdown and HTML (with
+//! MathML) for readers.
 //!
-//! All three read the same [`Replay`], so they cannot disagree about what
+//! All of them read the same [`Replay`], so they cannot disagree about what
 //! was checked.
 
+pub mod html;
 pub mod json;
 pub mod markdown;
+pub mod mathml;
 pub mod text;
 
 use crate::algebra::PolyStyle;
