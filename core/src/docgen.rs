@@ -148,8 +148,11 @@ pub fn document_html(name: &str, source: &str, limits: &Limits, expand: Vec<Stri
 
 /// A checked-in page: where it lives, the command that writes it, and what it must contain now.
 pub struct Page {
+    /// Relative to the workspace root, e.g. `docs/derivations/forms.html`.
     pub path: String,
+    /// The command, run at the workspace root, that writes the page.
     pub command: String,
+    /// The page as it must read now.
     pub fresh: String,
 }
 
@@ -157,7 +160,7 @@ pub struct Page {
 /// `docs/derivations/NAME.html` for each convention file.
 pub fn shipped_pages() -> Vec<Page> {
     let mut pages =
-        vec![Page { path: "docs/derivation.html".to_string(), command: HTML_COMMAND.to_string(), fresh: annex_html() }];
+        std::vec![Page { path: "docs/derivation.html".to_string(), command: HTML_COMMAND.to_string(), fresh: annex_html() }];
     for (name, source) in versor_engine::kernel::SHIPPED {
         if *name == "annex-a" {
             continue;

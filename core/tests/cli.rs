@@ -185,3 +185,21 @@ fn doc_renders_any_file() {
     let out = stdout(&o);
     assert!(out.contains("holds under (H.1)") && out.contains("$$"), "{out}");
 }
+
+#[test]
+fn doc_format_html_writes_a_page_and_keeps_the_exit_status() {
+    let o = versor(&["doc", "docs/examples/hypotheses.versor", "--format", "html"]);
+    assert_eq!(o.status.code(), Some(0));
+    let page = stdout(&o);
+    assert!(page.starts_with("<!DOCTYPE html>") && page.contains("<math display=\"block\">"), "{page}");
+    assert!(page.contains("holds under (H.1)") && !page.contains("$$"), "{page}");
+    let o = versor(&["doc", "docs/examples/flipped.versor", "--format", "html"]);
+    assert_eq!(o.status.code(), Some(1), "a failing file's page is written, and the status says so");
+    assert!(stdout(&o).contains("<span class=\"badge b-fails\">FAILS</span>"));
+    // The annex without FILE is exactly the checked-in page; rustdoc's fragment is the annex's only.
+    let o = versor(&["doc", "--format", "html"]);
+    assert_eq!(stdout(&o), std::fs::read_to_string(root().join("docs/derivation.html")).expect("checked in"));
+    let o = versor(&["doc", "docs/examples/flipped.versor", "--format", "rustdoc"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--format html"));
+}

@@ -70,15 +70,12 @@ fn xml_elements(text: &str) -> Vec<String> {
         match reader.read_event() {
             Ok(Event::Start(e)) => {
                 depth += 1;
-                names.push(String::from_utf8_lossy(e.name().as_ref()).into_owned());
+                names.push(e.name().as_ref().to_string());
             }
-            Ok(Event::Empty(e)) => names.push(String::from_utf8_lossy(e.name().as_ref()).into_owned()),
+            Ok(Event::Empty(e)) => names.push(e.name().as_ref().to_string()),
             Ok(Event::End(_)) => depth -= 1,
-            Ok(Event::Text(t)) => {
-                t.decode().unwrap_or_else(|e| panic!("bad text at {}: {e}", reader.buffer_position()));
-            }
             Ok(Event::GeneralRef(r)) => {
-                let name = String::from_utf8_lossy(&r).into_owned();
+                let name = r.to_string();
                 let known = ["amp", "lt", "gt", "quot", "apos"].contains(&name.as_str())
                     || r.resolve_char_ref().ok().flatten().is_some();
                 assert!(known, "unknown entity &{name}; at {}", reader.buffer_position());
@@ -285,8 +282,9 @@ addEventListener('load', () => {
   const mathml = [...all].filter(m => m.namespaceURI === ns).length;
   // A fraction stacks its numerator above its denominator; a subscript sits below its base; a
   // matrix is a table several rows high. Each: how many there are, and how many are laid out so.
-  const count = (tag, ok) => { const e = [...document.getElementsByTagNameNS(ns, tag)]; return [e.length, e.filter(ok).length]; };
+  // Only what is shown: the expanded entries are in closed <details>, with empty boxes.
   const box = e => e.getBoundingClientRect();
+  const count = (tag, ok) => { const e = [...document.getElementsByTagNameNS(ns, tag)].filter(x => box(x).height > 0); return [e.length, e.filter(ok).length]; };
   const fr = count('mfrac', f => box(f.children[0]).bottom <= box(f.children[1]).top + 1);
   const sub = count('msub', s => box(s.children[1]).bottom > box(s.children[0]).bottom + 1);
   const tab = count('mtable', t => t.children.length < 2 || box(t).height > 1.5 * box(t.children[0]).height);

@@ -54,6 +54,7 @@ pub const CSS: &str = r#"
 .versor-doc .erratum .reading { border-color: var(--ok); }
 .versor-doc .erratum h4 { margin: .2em 0; font-size: .8em; text-transform: uppercase; letter-spacing: .06em; color: var(--muted); }
 .versor-doc .erratum .why { grid-column: 1 / -1; border: 0; padding: 0; }
+.versor-doc .erratum ul.why { padding-left: 1.2em; margin: 0; }
 .versor-doc table { border-collapse: collapse; margin: .6em 0; }
 .versor-doc th, .versor-doc td { border: 1px solid var(--rule); padding: .3em .6em; text-align: left; vertical-align: top; }
 .versor-doc details { margin: .4em 0; }
@@ -80,8 +81,8 @@ h2 { margin-top: 2em; border-bottom: 1px solid rgba(127,127,127,.3); padding-bot
 /// One standalone page.
 pub fn render(r: &Replay, opts: &Options) -> String {
     let mut out = String::new();
-    out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-    out.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
+    out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n");
+    out.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n");
     let _ = writeln!(out, "<title>{}</title>", escape(&opts.title));
     let _ = writeln!(out, "<style>{CSS}{PAGE_CSS}</style>\n</head>\n<body>\n<main class=\"versor-doc\">");
     let _ = writeln!(out, "<h1>{}</h1>", escape(&opts.title));
@@ -118,17 +119,17 @@ fn body(out: &mut String, r: &Replay, opts: &Options) {
         escape(&summary_line(r))
     );
     out.push_str("<ul class=\"counts\">");
-    for (n, what) in [
-        (s.claims, "claims"),
-        (s.holds, "hold identically"),
-        (s.holds_under, "hold under hypotheses"),
-        (s.fails, "fail"),
-        (s.undecided, "undecided"),
-        (s.errata, "errata"),
-        (s.errors, "errors"),
-        (s.warnings, "warnings"),
+    for (n, one, many) in [
+        (s.claims, "claim", "claims"),
+        (s.holds, "holds identically", "hold identically"),
+        (s.holds_under, "holds under hypotheses", "hold under hypotheses"),
+        (s.fails, "fails", "fail"),
+        (s.undecided, "undecided", "undecided"),
+        (s.errata, "erratum", "errata"),
+        (s.errors, "error", "errors"),
+        (s.warnings, "warning", "warnings"),
     ] {
-        let _ = write!(out, "<li><b>{n}</b> {what}</li>");
+        let _ = write!(out, "<li><b>{n}</b> {}</li>", if n == 1 { one } else { many });
     }
     out.push_str("</ul>\n");
     let _ = writeln!(
@@ -181,15 +182,15 @@ fn body(out: &mut String, r: &Replay, opts: &Options) {
         out.push_str("<table class=\"errata\">\n<tr><th>label</th><th>reason</th><th>found by checking</th></tr>\n");
         for item in errata {
             let e = item.erratum.as_ref().expect("filtered");
-            let found: Vec<String> = e.evidence.iter().map(|ev| escape(&squash(&evidence_line(r, ev)))).collect();
+            let found: Vec<String> = e.evidence.iter().map(|ev| code_spans(&squash(&evidence_line(r, ev)))).collect();
             let label = item.label.as_deref().unwrap_or("");
             let _ = writeln!(
                 out,
                 "<tr><td><a href=\"#{}\">({})</a></td><td>{}</td><td>{}</td></tr>",
                 anchor(label),
                 escape(label),
-                escape(&squash(&e.reason)),
-                if found.is_empty() { "nothing: <b>not confirmed</b>".to_string() } else { found.join("<br>") }
+                code_spans(&squash(&e.reason)),
+                if found.is_empty() { "nothing: <b>not confirmed</b>".to_string() } else { found.join("<br/>") }
             );
         }
         out.push_str("</table>\n");
@@ -227,7 +228,7 @@ fn body(out: &mut String, r: &Replay, opts: &Options) {
     }
 }
 
-/// Text with `code` spans, as the conventions are written.
+/// Text with `code` spans (conventions, reasons and messages are written so), escaped.
 fn code_spans(s: &str) -> String {
     let mut out = String::new();
     for (k, part) in s.split('`').enumerate() {
@@ -251,12 +252,8 @@ fn anchor(label: &str) -> String {
 fn badge(item: &Item) -> (&'static str, String) {
     match &item.kind {
         ItemKind::Hypothesis => ("hypothesis", "hypothesis".to_string()),
-        ItemKind::Definition(names) if item.links.is_empty() => {
-            if item.has_errors {
-                ("error", "error".to_string())
-            } else {
-                ("defines", format!("defines {}", names.join(", ")))
-            }
+        ItemKind::Definition(_) if item.links.is_empty() => {
+            if item.has_errors { ("error", "error".to_string()) } else { ("defines", "definition".to_string()) }
         }
         _ if item.has_errors && item.links.is_empty() => ("error", "error".to_string()),
         _ => match item_verdict(item) {
@@ -346,7 +343,7 @@ fn render_item(out: &mut String, r: &Replay, item: &Item, stmt: &Stmt, opts: &Op
             out.push_str(&mathml::stmt_math(&e.reading).unwrap_or_default());
             out.push_str("</div>\n");
             if let Some(rep) = &item.erratum {
-                let _ = write!(out, "<div class=\"why\"><b>Erratum.</b> {}", escape(&squash(&rep.reason)));
+                let _ = write!(out, "<div class=\"why\"><b>Erratum.</b> {}", code_spans(&squash(&rep.reason)));
                 if rep.evidence.is_empty() {
                     out.push_str(" Found nothing against the printed form: <b>not confirmed</b>.");
                 }
@@ -354,7 +351,7 @@ fn render_item(out: &mut String, r: &Replay, item: &Item, stmt: &Stmt, opts: &Op
                 if !rep.evidence.is_empty() {
                     out.push_str("<ul class=\"notes why\">");
                     for ev in &rep.evidence {
-                        let _ = write!(out, "<li>found: {}</li>", escape(&squash(&evidence_line(r, ev))));
+                        let _ = write!(out, "<li>found: {}</li>", code_spans(&squash(&evidence_line(r, ev))));
                     }
                     out.push_str("</ul>\n");
                 }

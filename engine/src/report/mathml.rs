@@ -55,7 +55,7 @@ fn stmt_body(stmt: &Stmt) -> Option<String> {
         }
         StmtKind::LetSuchThat { name, lhs, rhs } => Some(row(&[
             name_mathml(&name.name),
-            "<mo>:</mo>".to_string(),
+            "<mtext>&#xA0;such that&#xA0;</mtext>".to_string(),
             expr(lhs),
             "<mo>=</mo>".to_string(),
             expr(rhs),
