@@ -280,13 +280,15 @@ addEventListener('load', () => {
   const ns = 'http://www.w3.org/1998/Math/MathML';
   const all = document.querySelectorAll('math');
   const mathml = [...all].filter(m => m.namespaceURI === ns).length;
-  // A fraction stacks its numerator above its denominator; a subscript sits below its base; a
-  // matrix is a table several rows high. Each: how many there are, and how many are laid out so.
-  // Only what is shown: the expanded entries are in closed <details>, with empty boxes.
+  // A fraction stacks its numerator above its denominator; a subscript is set lower than its
+  // base and in a smaller font (MathML's script level); a matrix is a table several rows high.
+  // Each: how many are shown (the expanded entries are in closed <details>, with empty boxes),
+  // and how many of those are laid out so.
   const box = e => e.getBoundingClientRect();
   const count = (tag, ok) => { const e = [...document.getElementsByTagNameNS(ns, tag)].filter(x => box(x).height > 0); return [e.length, e.filter(ok).length]; };
   const fr = count('mfrac', f => box(f.children[0]).bottom <= box(f.children[1]).top + 1);
-  const sub = count('msub', s => box(s.children[1]).bottom > box(s.children[0]).bottom + 1);
+  const size = e => parseFloat(getComputedStyle(e).fontSize);
+  const sub = count('msub', s => box(s.children[1]).top > box(s.children[0]).top + 1 && size(s.children[1]) < size(s.children[0]));
   const tab = count('mtable', t => t.children.length < 2 || box(t).height > 1.5 * box(t.children[0]).height);
   document.body.setAttribute('data-probe', [all.length, mathml, ...fr, ...sub, ...tab].join(' '));
 });
