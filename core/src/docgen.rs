@@ -100,7 +100,8 @@ pub const HTML_COMMAND: &str = "cargo run --release -q -- doc --format html --ou
 
 /// The command that regenerates `core/src/derivation.html`, the page rustdoc shows as
 /// [`crate::derivation`].
-pub const RUSTDOC_COMMAND: &str = "cargo run --release -q -- doc --format rustdoc --output core/src/derivation.html";
+pub const RUSTDOC_COMMAND: &str =
+    "cargo run --release -q -- doc --format rustdoc --output core/src/derivation.html";
 
 /// `docs/derivation.html`: the annex as one standalone page with MathML.
 pub fn annex_html() -> String {
@@ -159,8 +160,11 @@ pub struct Page {
 /// Every HTML page of a shipped derivation: `docs/derivation.html` for the annex and
 /// `docs/derivations/NAME.html` for each convention file.
 pub fn shipped_pages() -> Vec<Page> {
-    let mut pages =
-        std::vec![Page { path: "docs/derivation.html".to_string(), command: HTML_COMMAND.to_string(), fresh: annex_html() }];
+    let mut pages = std::vec![Page {
+        path: "docs/derivation.html".to_string(),
+        command: HTML_COMMAND.to_string(),
+        fresh: annex_html()
+    }];
     for (name, source) in versor_engine::kernel::SHIPPED {
         if *name == "annex-a" {
             continue;

@@ -232,15 +232,23 @@ mod chromium {
         let bin = chromium()?;
         let dir = temp_dir("shot");
         let _ = std::fs::remove_file(out);
-        run(bin, &dir, &[format!("--screenshot={}", out.display()), format!("--window-size={width},{height}")], page);
-        let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(out).expect("a PNG was written")));
+        run(
+            bin,
+            &dir,
+            &[format!("--screenshot={}", out.display()), format!("--window-size={width},{height}")],
+            page,
+        );
+        let decoder =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(out).expect("a PNG was written")));
         let mut reader = decoder.read_info().expect("a PNG");
         let mut buf = vec![0; reader.output_buffer_size().expect("size")];
         let info = reader.next_frame(&mut buf).expect("a frame");
         assert_eq!((info.width, info.height), (width, height), "the asked size");
         let rgba: Vec<u8> = match info.color_type {
             png::ColorType::Rgba => buf[..info.buffer_size()].to_vec(),
-            png::ColorType::Rgb => buf[..info.buffer_size()].chunks(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect(),
+            png::ColorType::Rgb => {
+                buf[..info.buffer_size()].chunks(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect()
+            }
             other => panic!("unexpected PNG colour type {other:?}"),
         };
         let _ = std::fs::remove_dir_all(&dir);
@@ -303,7 +311,9 @@ addEventListener('load', () => {
             .and_then(|s| s.split('"').next())
             .unwrap_or_else(|| panic!("the probe did not run: {}", &dom[..dom.len().min(400)]));
         let n: Vec<usize> = probe.split(' ').map(|x| x.parse().expect("a count")).collect();
-        let [all, mathml, fractions, stacked, subs, lowered, tables, tall] = n[..] else { panic!("probe {probe}") };
+        let [all, mathml, fractions, stacked, subs, lowered, tables, tall] = n[..] else {
+            panic!("probe {probe}")
+        };
         assert!(all > 50, "{all} math elements");
         assert_eq!(mathml, all, "every <math> is in the MathML namespace");
         assert!(fractions > 0 && stacked == fractions, "{stacked} of {fractions} fractions stacked");

@@ -248,8 +248,10 @@ fn run(command: Command) -> Result<ExitCode, String> {
                 (None, DocFormat::Html) => (docgen::annex_html(), true),
                 (None, DocFormat::Rustdoc) => (docgen::annex_rustdoc(), true),
                 (Some(_), DocFormat::Rustdoc) => {
-                    return Err("`--format rustdoc` renders the embedded annex only; use `--format html` for a file"
-                        .to_string());
+                    return Err(
+                        "`--format rustdoc` renders the embedded annex only; use `--format html` for a file"
+                            .to_string(),
+                    );
                 }
                 (Some(path), format) => {
                     let source = versor_engine::read_source(path, &limits)?;

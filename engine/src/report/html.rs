@@ -112,7 +112,8 @@ fn body(out: &mut String, r: &Replay, opts: &Options) {
         escape(&opts.source_path)
     );
     out.push_str("<section class=\"summary\">\n");
-    let (class, word) = if r.verified() { ("verified", "verified") } else { ("not-verified", "NOT verified") };
+    let (class, word) =
+        if r.verified() { ("verified", "verified") } else { ("not-verified", "NOT verified") };
     let _ = writeln!(
         out,
         "<p><span class=\"badge b-{class}\">{word}</span> Replayed by versor's exact engine: {}.</p>",
@@ -179,10 +180,13 @@ fn body(out: &mut String, r: &Replay, opts: &Options) {
         out.push_str(
             "<p>Found by checking the printed form as written; the corrected reading is what is verified above.</p>\n",
         );
-        out.push_str("<table class=\"errata\">\n<tr><th>label</th><th>reason</th><th>found by checking</th></tr>\n");
+        out.push_str(
+            "<table class=\"errata\">\n<tr><th>label</th><th>reason</th><th>found by checking</th></tr>\n",
+        );
         for item in errata {
             let e = item.erratum.as_ref().expect("filtered");
-            let found: Vec<String> = e.evidence.iter().map(|ev| code_spans(&squash(&evidence_line(r, ev)))).collect();
+            let found: Vec<String> =
+                e.evidence.iter().map(|ev| code_spans(&squash(&evidence_line(r, ev)))).collect();
             let label = item.label.as_deref().unwrap_or("");
             let _ = writeln!(
                 out,
@@ -190,7 +194,11 @@ fn body(out: &mut String, r: &Replay, opts: &Options) {
                 anchor(label),
                 escape(label),
                 code_spans(&squash(&e.reason)),
-                if found.is_empty() { "nothing: <b>not confirmed</b>".to_string() } else { found.join("<br/>") }
+                if found.is_empty() {
+                    "nothing: <b>not confirmed</b>".to_string()
+                } else {
+                    found.join("<br/>")
+                }
             );
         }
         out.push_str("</table>\n");
@@ -220,7 +228,11 @@ fn body(out: &mut String, r: &Replay, opts: &Options) {
                 escape(file),
                 escape(&k.claim),
                 escape(&k.form),
-                if k.hypotheses.is_empty() { "nothing".to_string() } else { escape(&paren_labels(&k.hypotheses)) },
+                if k.hypotheses.is_empty() {
+                    "nothing".to_string()
+                } else {
+                    escape(&paren_labels(&k.hypotheses))
+                },
                 escape(&k.ops)
             );
         }
@@ -253,14 +265,17 @@ fn badge(item: &Item) -> (&'static str, String) {
     match &item.kind {
         ItemKind::Hypothesis => ("hypothesis", "hypothesis".to_string()),
         ItemKind::Definition(_) if item.links.is_empty() => {
-            if item.has_errors { ("error", "error".to_string()) } else { ("defines", "definition".to_string()) }
+            if item.has_errors {
+                ("error", "error".to_string())
+            } else {
+                ("defines", "definition".to_string())
+            }
         }
         _ if item.has_errors && item.links.is_empty() => ("error", "error".to_string()),
         _ => match item_verdict(item) {
-            Some(Verdict::HoldsUnder(_)) => (
-                "under",
-                format!("holds under {}{}", paren_labels(&item_hypotheses(item)), qualifiers(item)),
-            ),
+            Some(Verdict::HoldsUnder(_)) => {
+                ("under", format!("holds under {}{}", paren_labels(&item_hypotheses(item)), qualifiers(item)))
+            }
             Some(Verdict::Holds) => {
                 let q = qualifiers(item);
                 (if q.is_empty() { "holds" } else { "under" }, format!("holds{q}"))
@@ -295,7 +310,11 @@ fn chain(stmt: &Stmt) -> Option<&[Expr]> {
 fn link_math(r: &Replay, stmt: &Stmt, l: &Link) -> String {
     match chain(stmt).and_then(|c| c.get(l.window).zip(c.get(l.window + 1))) {
         Some((a, b)) => inline(&mathml::row(&[mathml::expr(a), "<mo>=</mo>".to_string(), mathml::expr(b)])),
-        None => format!("<code>{} = {}</code>", escape(&squash(r.text(l.lhs_span))), escape(&squash(r.text(l.rhs_span)))),
+        None => format!(
+            "<code>{} = {}</code>",
+            escape(&squash(r.text(l.lhs_span))),
+            escape(&squash(r.text(l.rhs_span)))
+        ),
     }
 }
 
@@ -338,12 +357,17 @@ fn render_item(out: &mut String, r: &Replay, item: &Item, stmt: &Stmt, opts: &Op
                 (Some(p), true) => out.push_str(&mathml::stmt_math(p).unwrap_or_default()),
                 _ => out.push_str("<p><i>does not parse as printed</i></p>"),
             }
-            let _ = writeln!(out, "<p class=\"source\"><code>{}</code></p></div>", escape(&squash(&e.printed_text)));
+            let _ = writeln!(
+                out,
+                "<p class=\"source\"><code>{}</code></p></div>",
+                escape(&squash(&e.printed_text))
+            );
             out.push_str("<div class=\"reading\"><h4>corrected, and checked</h4>");
             out.push_str(&mathml::stmt_math(&e.reading).unwrap_or_default());
             out.push_str("</div>\n");
             if let Some(rep) = &item.erratum {
-                let _ = write!(out, "<div class=\"why\"><b>Erratum.</b> {}", code_spans(&squash(&rep.reason)));
+                let _ =
+                    write!(out, "<div class=\"why\"><b>Erratum.</b> {}", code_spans(&squash(&rep.reason)));
                 if rep.evidence.is_empty() {
                     out.push_str(" Found nothing against the printed form: <b>not confirmed</b>.");
                 }
@@ -399,7 +423,11 @@ fn render_item(out: &mut String, r: &Replay, item: &Item, stmt: &Stmt, opts: &Op
         notes.push("Not fully checked: see the diagnostics of the file.".to_string());
     }
     if !notes.is_empty() {
-        let _ = writeln!(out, "<ul class=\"notes\">{}</ul>", notes.iter().map(|n| format!("<li>{n}</li>")).collect::<String>());
+        let _ = writeln!(
+            out,
+            "<ul class=\"notes\">{}</ul>",
+            notes.iter().map(|n| format!("<li>{n}</li>")).collect::<String>()
+        );
     }
 
     if item.links.len() > 1 || item.links.iter().any(|l| l.readings.len() > 1) {
@@ -409,7 +437,12 @@ fn render_item(out: &mut String, r: &Replay, item: &Item, stmt: &Stmt, opts: &Op
             if l.readings.len() > 1 {
                 out.push_str("<ul>");
                 for (reading, v) in &l.readings {
-                    let _ = write!(out, "<li>{} reading <code>{}</code></li>", link_badge(v), escape(&squash(reading)));
+                    let _ = write!(
+                        out,
+                        "<li>{} reading <code>{}</code></li>",
+                        link_badge(v),
+                        escape(&squash(reading))
+                    );
                 }
                 out.push_str("</ul>");
             }
@@ -482,10 +515,16 @@ fn expanded(out: &mut String, r: &Replay, item: &Item) {
     let Some(link) = item.links.last() else { return };
     let Some((lhs, rhs)) = &link.values else { return };
     out.push_str("<details><summary>Expanded entries compared (last link)</summary>\n");
-    out.push_str("<table class=\"expanded\">\n<tr><th>entry</th><th>left side</th><th>right side</th></tr>\n");
+    out.push_str(
+        "<table class=\"expanded\">\n<tr><th>entry</th><th>left side</th><th>right side</th></tr>\n",
+    );
     let side = |v: &crate::value::Value, i: usize| {
         let num = mathml::poly(&v.num[i], &r.vars);
-        let m = if v.has_unit_den() { num } else { format!("<mfrac>{num}{}</mfrac>", mathml::poly(&v.den, &r.vars)) };
+        let m = if v.has_unit_den() {
+            num
+        } else {
+            format!("<mfrac>{num}{}</mfrac>", mathml::poly(&v.den, &r.vars))
+        };
         inline(&m)
     };
     for i in 0..lhs.num.len().min(rhs.num.len()) {

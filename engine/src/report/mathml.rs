@@ -99,8 +99,15 @@ fn op(s: &str) -> String {
     format!("<mo>{}</mo>", escape(s))
 }
 
+/// Brackets around `inner`: stretched only around fractions and matrices. Browsers stretch every
+/// fence to its neighbours by default, and a stretched glyph is wider: `trace ( R )`.
 fn fenced(open: &str, inner: String, close: &str) -> String {
-    row(&[op(open), inner, op(close)])
+    if inner.contains("<mfrac") || inner.contains("<mtable") {
+        row(&[op(open), inner, op(close)])
+    } else {
+        let fixed = |s: &str| format!("<mo stretchy=\"false\">{}</mo>", escape(s));
+        row(&[fixed(open), inner, fixed(close)])
+    }
 }
 
 /// The parts of a name: `x'1` → base `x`, one prime, subscript `1`.
@@ -126,7 +133,8 @@ fn name_parts(name: &str) -> NameParts {
 fn name_base(p: &NameParts) -> String {
     // One letter is italic by MathML's default; `qv` (several letters) is upright, as in LaTeX's
     // \mathrm. Bold letters (𝐪) are kept as the mathematical bold characters they are.
-    let base = if p.base.is_empty() { "<mi></mi>".to_string() } else { format!("<mi>{}</mi>", escape(&p.base)) };
+    let base =
+        if p.base.is_empty() { "<mi></mi>".to_string() } else { format!("<mi>{}</mi>", escape(&p.base)) };
     if p.primes == 0 {
         base
     } else {
@@ -378,14 +386,19 @@ mod tests {
         assert!(m.contains("<msubsup><mi>q</mi><mn>0</mn><mn>2</mn></msubsup>"), "{m}");
         assert!(m.contains("<mn>2</mn><mo>&#x2062;</mo><msub><mi>q</mi><mn>1</mn></msub>"), "{m}");
         // The bracket directly under the fraction bar is dropped.
-        assert!(m.contains("<mfrac><mrow><msub><mi>q</mi><mn>0</mn></msub><mo>+</mo><mn>1</mn></mrow><mn>2</mn></mfrac>"), "{m}");
+        assert!(
+            m.contains(
+                "<mfrac><mrow><msub><mi>q</mi><mn>0</mn></msub><mo>+</mo><mn>1</mn></mrow><mn>2</mn></mfrac>"
+            ),
+            "{m}"
+        );
         assert!(m.starts_with("<math display=\"block\">") && m.ends_with("</math>"), "{m}");
     }
 
     #[test]
     fn quaternion_operators_vectors_and_matrices() {
         let m = claim("symbols a b c\nlet q = (a, <a b c>)\n");
-        assert!(m.contains("<mo>⟨</mo><mrow><mi>a</mi><mspace width=\"0.5em\"></mspace><mi>b</mi>"), "{m}");
+        assert!(m.contains("<mo stretchy=\"false\">⟨</mo><mrow><mi>a</mi><mspace width=\"0.5em\"></mspace><mi>b</mi>"), "{m}");
         let m = claim("symbols a b\nlet q = (a, <a b b>)\nq ∘ q̄ = conj(q) ∘ q\n");
         assert!(m.contains("<mo>∘</mo>"), "{m}");
         assert_eq!(m.matches("<mover accent=\"true\"><mi>q</mi><mo>¯</mo></mover>").count(), 2, "{m}");
@@ -414,6 +427,9 @@ mod tests {
         assert!(m.starts_with("<mrow><msubsup><mi>q</mi><mn>0</mn><mn>2</mn></msubsup><mo>−</mo><mfrac><mn>1</mn><mn>2</mn></mfrac>"), "{m}");
         assert!(m.ends_with("<mo>−</mo><mn>1</mn></mrow>"), "{m}");
         assert_eq!(poly(&Poly::zero(), &names), "<mn>0</mn>");
-        assert_eq!(rational(&Rational::new(-3, 4).expect("nonzero")), "<mrow><mo>−</mo><mfrac><mn>3</mn><mn>4</mn></mfrac></mrow>");
+        assert_eq!(
+            rational(&Rational::new(-3, 4).expect("nonzero")),
+            "<mrow><mo>−</mo><mfrac><mn>3</mn><mn>4</mn></mfrac></mrow>"
+        );
     }
 }
