@@ -161,7 +161,7 @@ fn body(out: &mut String, r: &Replay, opts: &Options) {
                 out,
                 "<li><span class=\"badge b-{}\">{kind}[{}]</span> <code>{}:{line}:{col}</code> {}</li>",
                 if d.is_error() { "error" } else { "undecided" },
-                escape(&d.code.to_string()),
+                escape(d.code),
                 escape(&r.file_name),
                 escape(&squash(&d.message))
             );
