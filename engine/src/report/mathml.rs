@@ -398,7 +398,12 @@ mod tests {
     #[test]
     fn quaternion_operators_vectors_and_matrices() {
         let m = claim("symbols a b c\nlet q = (a, <a b c>)\n");
-        assert!(m.contains("<mo stretchy=\"false\">⟨</mo><mrow><mi>a</mi><mspace width=\"0.5em\"></mspace><mi>b</mi>"), "{m}");
+        assert!(
+            m.contains(
+                "<mo stretchy=\"false\">⟨</mo><mrow><mi>a</mi><mspace width=\"0.5em\"></mspace><mi>b</mi>"
+            ),
+            "{m}"
+        );
         let m = claim("symbols a b\nlet q = (a, <a b b>)\nq ∘ q̄ = conj(q) ∘ q\n");
         assert!(m.contains("<mo>∘</mo>"), "{m}");
         assert_eq!(m.matches("<mover accent=\"true\"><mi>q</mi><mo>¯</mo></mover>").count(), 2, "{m}");
