@@ -138,7 +138,8 @@ fn body(out: &mut String, r: &Replay, opts: &Options) {
         "<p>Each claim <i>a</i> = <i>b</i> was expanded into polynomials with exact rational coefficients, entry by \
          entry; <em>holds</em> means <i>a</i> − <i>b</i> is the zero polynomial, <em>holds under (H)</em> that it \
          reduces to zero modulo the Gröbner basis of the hypotheses (H) and of no smaller set. A failing claim is \
-         shown with the entry, the residual and a rational counterexample. Symbols are real numbers: each verdict \
+         shown with the entry, the residual and an exact counterexample (rational, or in Q(√d) where no rational \
+         point exists). Symbols are real numbers: each verdict \
          is a statement about the real points where its hypotheses hold and every divisor is nonzero, and every \
          verdict was re-checked by an independent checker that shares no code with the engine.</p>"
     );

@@ -63,7 +63,8 @@ pub fn render(r: &Replay, opts: &Options) -> String {
         "Each claim `a = b` was expanded into polynomials with exact rational coefficients, entry by entry; \
          *holds* means `a − b` is the zero polynomial, *holds under (H)* that it reduces to zero modulo the \
          Gröbner basis of the hypotheses (H) and of no smaller set. A failing claim would be shown with the \
-         entry, the residual and a rational counterexample. Symbols are real numbers: each verdict is a \
+         entry, the residual and an exact counterexample (rational, or in Q(√d) where no rational point \
+         exists). Symbols are real numbers: each verdict is a \
          statement about the real points where its hypotheses hold and every divisor is nonzero, and every \
          verdict was re-checked by an independent checker that shares no code with the engine.\n"
     );
