@@ -487,7 +487,7 @@ fn failure(out: &mut String, r: &Replay, stmt: &Stmt, l: &Link, several: bool) {
                     inline(&mathml::row(&[
                         mathml::name_mathml(r.var_name(*v)),
                         "<mo>=</mo>".to_string(),
-                        mathml::rational(x),
+                        mathml::number(x),
                     ]))
                 })
                 .collect();
@@ -500,8 +500,8 @@ fn failure(out: &mut String, r: &Replay, stmt: &Stmt, l: &Link, several: bool) {
             let _ = writeln!(
                 out,
                 "<p>There lhs = {} and rhs = {}.</p></div>",
-                inline(&mathml::rational(&f.lhs_value)),
-                inline(&mathml::rational(&f.rhs_value))
+                inline(&mathml::number(&f.lhs_value)),
+                inline(&mathml::number(&f.rhs_value))
             );
         }
         Verdict::Undecided(why) => {

@@ -305,6 +305,21 @@ pub fn rational(c: &Rational) -> String {
     if sign { row(&[op("−"), body]) } else { body }
 }
 
+/// A real a + b√d of a counterexample: `√2/2` as a fraction over a square root.
+pub fn number(x: &crate::algebra::surd::Number) -> String {
+    let Some(d) = x.d.as_ref().filter(|_| !x.b.is_zero()) else { return rational(&x.a) };
+    let (n, den) = x.b.abs().numer_denom();
+    let root = format!("<msqrt><mn>{d}</mn></msqrt>");
+    let top = if n == 1.into() { root } else { row(&[format!("<mn>{n}</mn>"), root]) };
+    let surd = if den == 1.into() { top } else { format!("<mfrac>{top}<mn>{den}</mn></mfrac>") };
+    let sign = op(if x.b.is_negative() { "−" } else { "+" });
+    match (x.a.is_zero(), x.b.is_negative()) {
+        (true, false) => surd,
+        (true, true) => row(&[sign, surd]),
+        (false, _) => row(&[rational(&x.a), sign, surd]),
+    }
+}
+
 fn unsigned_rational(c: &Rational) -> String {
     let (n, d) = c.numer_denom();
     if d == 1.into() { format!("<mn>{n}</mn>") } else { format!("<mfrac><mn>{n}</mn><mn>{d}</mn></mfrac>") }
@@ -371,6 +386,17 @@ mod tests {
         assert_eq!(name_mathml("𝐪"), "<mi>𝐪</mi>");
         assert_eq!(name_mathml("θ"), "<mi>θ</mi>");
         assert_eq!(name_mathml("qv"), "<mi>qv</mi>");
+    }
+
+    #[test]
+    fn irrational_coordinates_are_typeset_as_roots() {
+        use crate::algebra::{Rational, surd::Number};
+        let q = |n, d| Rational::new(n, d).unwrap();
+        let half_root = Number { a: Rational::zero(), b: q(1, 2), d: Some(q(2, 1)) };
+        assert_eq!(number(&half_root), "<mfrac><msqrt><mn>2</mn></msqrt><mn>2</mn></mfrac>");
+        let n = number(&Number { a: q(1, 2), b: q(-3, 1), d: Some(q(5, 1)) });
+        assert!(n.contains("<mo>−</mo>") && n.contains("<mn>3</mn><msqrt><mn>5</mn></msqrt>"), "{n}");
+        assert_eq!(number(&q(3, 4).into()), rational(&q(3, 4)));
     }
 
     #[test]
