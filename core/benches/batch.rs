@@ -7,7 +7,7 @@
 //! elements (208 MiB in f32, 416 MiB in f64 per layout) are far out of the 32 MiB L3. The
 //! throughput is in elements, so criterion prints elements/s; ns/element = time / N.
 //!
-//! Run: `cargo bench -p versor --bench batch`; smoke test: `cargo bench -p versor --bench batch -- --test`.
+//! Run: `cargo bench -p versor-kernels --bench batch`; smoke test: `cargo bench -p versor-kernels --bench batch -- --test`.
 
 use std::hint::black_box;
 use std::marker::PhantomData;

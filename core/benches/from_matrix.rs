@@ -10,7 +10,7 @@
 //!
 //! Groups `f32_1024`, `f64_1024` (in L1/L2). Throughput is in elements: ns/element = time / 1024.
 //!
-//! Run: `cargo bench -p versor --bench from_matrix`; smoke test: `… -- --test`.
+//! Run: `cargo bench -p versor-kernels --bench from_matrix`; smoke test: `… -- --test`.
 
 use std::hint::black_box;
 use std::time::Duration;

@@ -1,8 +1,8 @@
 //! The generated kernels: each is a signature under `#[kernel(…)]`, its body written by the macro
 //! from verified claims: the three matrix forms from (A.38) of the embedded Annex A, the
 //! matrix → quaternion conversion from the branch claims (S.20)–(S.23) of
-//! `engine/derivations/conventions/shepperd.versor`, with branches and without. `versor emit`
-//! prints these bodies.
+//! `versor:shepperd` (`engine/derivations/conventions/shepperd.versor`, embedded in the engine),
+//! with branches and without. `versor emit` prints these bodies.
 //!
 //! Convention of all five: Hamilton product, scalar-first quaternions `q = [q0, q1, q2, q3]`
 //! (`[w, x, y, z]`), active rotation `x = R x′`, matrices as rows (`m[i][j]` is entry
@@ -36,7 +36,7 @@ pub fn rotation_normalised<T: Real>(q: [T; 4]) -> [[T; 3]; 3];
 /// positive. For a matrix that is a rotation only up to rounding the result is close to its
 /// quaternion, with norm close to 1.
 #[crate::kernel(
-    derivation = "../engine/derivations/conventions/shepperd.versor",
+    derivation = "versor:shepperd",
     branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"]
 )]
 pub fn quaternion_from_rotation<T: RealOrd>(m: [[T; 3]; 3]) -> [T; 4];
@@ -47,7 +47,7 @@ pub fn quaternion_from_rotation<T: RealOrd>(m: [[T; 3]; 3]) -> [T; 4];
 /// the branching kernel runs at most 21, but a loop over it has no data-dependent branch and
 /// vectorises: the SoA batch [`crate::batch::quaternion_from_rotation_soa`] uses it for `f32`.
 #[crate::kernel(
-    derivation = "../engine/derivations/conventions/shepperd.versor",
+    derivation = "versor:shepperd",
     branches = ["(S.20)", "(S.21)", "(S.22)", "(S.23)"],
     form = "select"
 )]

@@ -3,9 +3,11 @@
 
 use quote::ToTokens;
 
-const KERNELS_RS: &str = include_str!("../../core/src/kernels.rs");
+/// `kernels.rs` as the runtime crate lists it in its one list of kernel sources.
+const KERNELS_RS: &str = versor::KERNEL_SOURCES[0].1;
 
-/// The directory `kernels.rs`'s derivation paths are relative to (core's manifest directory).
+/// The directory kernel derivation paths would be relative to (core's manifest directory); the
+/// crate's kernels name shipped derivations (`versor:NAME`), so nothing is read from it.
 fn core_dir() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../core")
 }
@@ -17,12 +19,49 @@ fn emitted() -> String {
     for k in kernels {
         let k = k.unwrap_or_else(|e| panic!("{}", e.error));
         out.push_str(&format!("// {} form of ({}): {}\n", k.form.name(), k.claim, k.ops));
-        // The tracked derivation path is absolute: show it relative to the workspace.
-        let pretty = versor_engine::kernel::pretty(&k.item).expect("valid Rust");
-        out.push_str(&pretty.replace(&core_dir().display().to_string(), "core"));
+        out.push_str(&versor_engine::kernel::pretty(&k.item).expect("valid Rust"));
         out.push('\n');
     }
     out
+}
+
+/// `versor::KERNEL_SOURCES` is the one list of the files that declare kernels (the CLI, the
+/// document and these tests read it): every file of `core/src` with a `#[kernel]` is in it,
+/// with its current text, and nothing else is.
+#[test]
+fn the_list_of_kernel_sources_is_complete_and_current() {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../core/src");
+    let mut declaring = Vec::new();
+    let mut dirs = vec![src.clone()];
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                if text.contains("#[crate::kernel(") || text.contains("#[versor::kernel(") || text.contains("#[kernel(") {
+                    let rel = path.strip_prefix(&src).unwrap().to_string_lossy().replace('\\', "/");
+                    declaring.push((rel, text));
+                }
+            }
+        }
+    }
+    declaring.sort();
+    let mut listed: Vec<(String, String)> =
+        versor::KERNEL_SOURCES.iter().map(|(n, t)| (n.to_string(), t.to_string())).collect();
+    listed.sort();
+    let names = |v: &[(String, String)]| v.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&listed), names(&declaring), "versor::KERNEL_SOURCES against core/src");
+    assert!(listed == declaring, "a listed source differs from the file");
+    // And each listed file declares at least one kernel the engine can expand again.
+    for (name, text) in &listed {
+        let kernels = versor_engine::kernel::kernels_in(text, None).expect("parses");
+        assert!(!kernels.is_empty(), "{name} declares no kernel");
+        for k in kernels {
+            k.unwrap_or_else(|e| panic!("{name}: {}", e.error));
+        }
+    }
 }
 
 #[test]
@@ -113,4 +152,40 @@ fn the_pivoting_kernel_computes_each_branch_apart() {
     for claim in ["(S.20)", "(S.21)", "(S.22)", "(S.23)", "(S.9)", "(S.19)", "sum to 4"] {
         assert!(code.contains(claim), "the docs name {claim}");
     }
+}
+
+/// The cost tables of the documents (the library's front page, its README, the workspace README)
+/// state each matrix form's operation counts: they must be the generated kernels' counts.
+#[test]
+fn the_documented_costs_are_the_kernels_op_counts() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let kernels = versor_engine::kernel::kernels_in(KERNELS_RS, None).unwrap();
+    let mut checked = 0;
+    for k in kernels.into_iter().map(|k| k.unwrap_or_else(|e| panic!("{}", e.error))) {
+        use versor_engine::kernel::Form;
+        if !matches!(k.form, Form::Homogeneous | Form::Unit | Form::Normalised) {
+            continue;
+        }
+        let o = k.ops;
+        let mut want = vec![o.mul, o.add_sub];
+        want.extend([o.neg, o.div].into_iter().filter(|&n| n > 0));
+        let rows = [
+            ("core/src/lib.rs", format!("//! | [`kernels::{}`] |", k.name)),
+            ("core/README.md", format!("| `kernels::{}` |", k.name)),
+            ("README.md", format!("| `{}` |", k.form.name())),
+        ];
+        for (file, start) in rows {
+            let text = std::fs::read_to_string(root.join(file)).unwrap();
+            let line = text.lines().find(|l| l.starts_with(&start)).unwrap_or_else(|| panic!("{file}: no row {start}"));
+            let cost = line.trim_end().trim_end_matches('|').rsplit('|').next().unwrap();
+            let got: Vec<usize> = cost
+                .split(|c: char| !c.is_ascii_digit())
+                .filter(|s| !s.is_empty())
+                .map(|s| s.parse().unwrap())
+                .collect();
+            assert_eq!(got, want, "{file}: `{line}` against {} ({})", k.name, o);
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 9, "three forms in three documents");
 }

@@ -2,7 +2,7 @@
 // the README is in this file), compiled as a user's crate compiles them. `math/rotation.versor`
 // is tests/ui/pass/math/rotation.versor, which ui.rs copies beside trybuild's crate manifest.
 
-// Cargo.toml: versor = { path = "…/core" }
+// Cargo.toml: versor-kernels = "0.1" (its library is `versor`)
 use versor::Real;
 
 /// The rotation matrix of a unit quaternion, scalar first.

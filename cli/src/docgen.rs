@@ -1,5 +1,5 @@
-//! The generated documents (feature `cli`): `docs/derivation.md` for the embedded annex and the
-//! same rendering for any derivation file. The CLI and the staleness test both call these, so the
+//! The generated documents: `core/docs/derivation.md` for the embedded annex (the runtime crate
+//! embeds it as `versor::derivation`) and the same rendering for any derivation file. The CLI and the staleness test both call these, so the
 //! checked-in document is exactly what `versor doc` writes.
 
 use std::string::{String, ToString};
@@ -8,21 +8,42 @@ use std::vec::Vec;
 use versor_engine::report::markdown::{self, KernelSummary, Options};
 use versor_engine::{Limits, replay};
 
-/// The source of the crate's kernels (from the annex and from shepperd.versor), so the document
-/// lists exactly what the macro generates.
-pub const KERNELS_RS: &str = include_str!("kernels.rs");
-/// The vector-rotation kernels, built from `engine/derivations/conventions/rotate-vector.versor`.
-pub const ROTATE_RS: &str = include_str!("rotate.rs");
+/// The source of the runtime crate's `kernels` module (from the annex and from shepperd.versor).
+pub const KERNELS_RS: &str = kernel_source("kernels.rs");
 
-/// Every file of this crate that declares kernels, with the directory its derivation paths are
-/// relative to (the crate's manifest directory, as for the macro).
-pub fn kernel_sources() -> [(&'static str, Option<&'static std::path::Path>); 2] {
-    let dir = Some(std::path::Path::new(env!("CARGO_MANIFEST_DIR")));
-    [(KERNELS_RS, dir), (ROTATE_RS, dir)]
+/// A file of [`versor::KERNEL_SOURCES`], the runtime crate's one list of its kernel sources.
+const fn kernel_source(name: &str) -> &'static str {
+    let mut i = 0;
+    while i < versor::KERNEL_SOURCES.len() {
+        let (n, text) = versor::KERNEL_SOURCES[i];
+        if n.len() == name.len() && bytes_eq(n.as_bytes(), name.as_bytes()) {
+            return text;
+        }
+        i += 1;
+    }
+    panic!("not a kernel source of the runtime crate")
 }
 
-/// The command that regenerates `docs/derivation.md`.
-pub const DOC_COMMAND: &str = "cargo run --release -- doc --output docs/derivation.md";
+const fn bytes_eq(a: &[u8], b: &[u8]) -> bool {
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// Every file of the runtime crate that declares kernels, so the document and `versor emit`
+/// list exactly what the macro generates. Its kernels name shipped derivations
+/// (`versor:NAME`), so no directory is needed to resolve them.
+pub fn kernel_sources() -> impl Iterator<Item = (&'static str, Option<&'static std::path::Path>)> {
+    versor::KERNEL_SOURCES.iter().map(|&(_, text)| (text, None))
+}
+
+/// The command that regenerates `core/docs/derivation.md`.
+pub const DOC_COMMAND: &str = "cargo run --release -- doc --output core/docs/derivation.md";
 
 /// The conventions every generated kernel of this crate follows.
 pub const CONVENTIONS: &[&str] = &[
@@ -53,7 +74,7 @@ pub fn kernel_summaries() -> Vec<KernelSummary> {
         .collect()
 }
 
-/// `docs/derivation.md`: the annex, its verdicts, errata and kernels.
+/// `core/docs/derivation.md`: the annex, its verdicts, errata and kernels.
 pub fn annex_document() -> String {
     let r = replay(versor_engine::ANNEX_A_NAME, versor_engine::ANNEX_A, &Limits::default());
     let opts = Options {
@@ -81,7 +102,7 @@ pub fn document(name: &str, source: &str, limits: &Limits, expand: Vec<String>) 
     markdown::render(&r, &opts)
 }
 
-/// Compares a checked-in `docs/derivation.md` with what `versor doc` writes now; the error names
+/// Compares a checked-in `core/docs/derivation.md` with what `versor doc` writes now; the error names
 /// the first differing line and the command that refreshes the file.
 pub fn check_current(checked_in: &str) -> Result<(), String> {
     let fresh = annex_document();
@@ -94,6 +115,6 @@ pub fn check_current(checked_in: &str) -> Result<(), String> {
         .position(|(a, b)| a != b)
         .map_or_else(|| fresh.lines().count().min(checked_in.lines().count()) + 1, |i| i + 1);
     Err(std::format!(
-        "docs/derivation.md is stale (first difference at line {line}); refresh it with `{DOC_COMMAND}`"
+        "core/docs/derivation.md is stale (first difference at line {line}); refresh it with `{DOC_COMMAND}`"
     ))
 }
