@@ -26,11 +26,7 @@ use crate::Real;
 /// Hamilton product, scalar-first `q = [w, x, y, z]`, active rotation. **Wrong for non-unit
 /// input**: by (RV.6) it returns `R v + (1 − |q|²) v`, which is neither `R v` nor the rotated
 /// vector; use [`rotate`] (and divide by `|q|²`) when `q` may have drifted.
-#[crate::kernel(
-    claim = "(RV.8)",
-    derivation = "versor:rotate-vector",
-    form = "unit"
-)]
+#[crate::kernel(claim = "(RV.8)", derivation = "versor:rotate-vector", form = "unit")]
 pub fn rotate_unit<T: Real>(q: [T; 4], v: [T; 3]) -> [T; 3];
 
 /// `vec(q ∘ (0, v) ∘ q̄) = (q0² − 𝐪 • 𝐪) v + 2 q0 (𝐪 × v) + 2 (𝐪 • v) 𝐪` for **any** quaternion
@@ -38,11 +34,7 @@ pub fn rotate_unit<T: Real>(q: [T; 4], v: [T; 3]) -> [T; 3];
 /// unit `q` it is the rotated vector `R v`; it is the form of glam's `Quat::mul_vec3`.
 ///
 /// Hamilton product, scalar-first `q = [w, x, y, z]`, active rotation; `q = 0` gives `0`.
-#[crate::kernel(
-    claim = "(RV.2)",
-    derivation = "versor:rotate-vector",
-    form = "homogeneous"
-)]
+#[crate::kernel(claim = "(RV.2)", derivation = "versor:rotate-vector", form = "homogeneous")]
 pub fn rotate<T: Real>(q: [T; 4], v: [T; 3]) -> [T; 3];
 
 /// Cross-checks against glam, a dev-dependency of this crate (the conventions suite in

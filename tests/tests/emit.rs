@@ -40,7 +40,10 @@ fn the_list_of_kernel_sources_is_complete_and_current() {
                 dirs.push(path);
             } else if path.extension().is_some_and(|e| e == "rs") {
                 let text = std::fs::read_to_string(&path).unwrap();
-                if text.contains("#[crate::kernel(") || text.contains("#[versor::kernel(") || text.contains("#[kernel(") {
+                if text.contains("#[crate::kernel(")
+                    || text.contains("#[versor::kernel(")
+                    || text.contains("#[kernel(")
+                {
                     let rel = path.strip_prefix(&src).unwrap().to_string_lossy().replace('\\', "/");
                     declaring.push((rel, text));
                 }
@@ -176,7 +179,10 @@ fn the_documented_costs_are_the_kernels_op_counts() {
         ];
         for (file, start) in rows {
             let text = std::fs::read_to_string(root.join(file)).unwrap();
-            let line = text.lines().find(|l| l.starts_with(&start)).unwrap_or_else(|| panic!("{file}: no row {start}"));
+            let line = text
+                .lines()
+                .find(|l| l.starts_with(&start))
+                .unwrap_or_else(|| panic!("{file}: no row {start}"));
             let cost = line.trim_end().trim_end_matches('|').rsplit('|').next().unwrap();
             let got: Vec<usize> = cost
                 .split(|c: char| !c.is_ascii_digit())

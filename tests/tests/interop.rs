@@ -287,7 +287,8 @@ fn mint_matrices_are_what_glam_and_nalgebra_convert_to_mint() {
 #[test]
 fn mint_slices() {
     let mut rng = Rng::new(0x3E);
-    let q: Vec<mint::Quaternion<f64>> = (0..20).map(|_| mint::Quaternion::from_wxyz(rng.unit_quat())).collect();
+    let q: Vec<mint::Quaternion<f64>> =
+        (0..20).map(|_| mint::Quaternion::from_wxyz(rng.unit_quat())).collect();
     let mut m = vec![mint::RowMatrix3::from_row_arrays([[0.0; 3]; 3]); 20];
     convert::rotation_slice(&q, &mut m).unwrap();
     let mut back = vec![mint::Quaternion::from_wxyz([0.0; 4]); 20];
