@@ -277,7 +277,7 @@ pub fn rotate_unit_slice<Q: QuatLike, V: Vec3Like<Scalar = Q::Scalar>>(
     each2(q, v, out, rotate_unit)
 }
 
-/// [`rotate`] over slices: `out[e]` is `vec(q[e] ∘ (0, v[e]) ∘ q̄[e])`.
+/// [`rotate()`] over slices: `out[e]` is `vec(q[e] ∘ (0, v[e]) ∘ q̄[e])`.
 ///
 /// # Errors
 /// [`LengthMismatch`] unless `q`, `v` and `out` have the same length (`expected` is `q.len()`);

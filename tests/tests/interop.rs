@@ -89,8 +89,8 @@ fn glam_rows_are_glams_rows() {
     for _ in 0..100 {
         let m = DMat3::from_cols_array(&[(); 9].map(|_| rng.range(-1.0, 1.0)));
         let rows = m.to_row_arrays();
-        for i in 0..3 {
-            assert_eq!(rows[i], m.row(i).to_array(), "row {i}");
+        for (i, row) in rows.iter().enumerate() {
+            assert_eq!(*row, m.row(i).to_array(), "row {i}");
         }
         assert_eq!(DMat3::from_row_arrays(rows), m);
         let f = m.as_mat3();
@@ -214,9 +214,9 @@ fn nalgebra_matrices_are_nalgebras_to_rotation_matrix() {
         assert_eq!(m, versor::rotation_homogeneous(&q));
         // A matrix's rows are nalgebra's rows.
         let rows = m.to_row_arrays();
-        for i in 0..3 {
-            assert_eq!(rows[i], [m[(i, 0)], m[(i, 1)], m[(i, 2)]]);
-            assert_eq!(Vector3::from(rows[i]).transpose(), m.row(i));
+        for (i, row) in rows.iter().enumerate() {
+            assert_eq!(*row, [m[(i, 0)], m[(i, 1)], m[(i, 2)]]);
+            assert_eq!(Vector3::from(*row).transpose(), m.row(i));
         }
     }
 }
