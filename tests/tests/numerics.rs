@@ -765,9 +765,10 @@ fn nalgebra_wrappers_are_relative_eq_to_nalgebra() {
 
 /// The proven per-entry bounds (in units of u) of kernel `name` declared in `source`, a file of
 /// `core/src/`.
-fn proven_bounds_in(source: &str, name: &str) -> Vec<f64> {
-    let core = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../core");
-    versor_engine::kernel::kernels_in(source, Some(&core))
+fn proven_bounds_in(file: &str, name: &str) -> Vec<f64> {
+    // The runtime crate's one list of its kernel sources; their derivations are shipped ones.
+    let (_, source) = versor::KERNEL_SOURCES.iter().find(|(f, _)| *f == file).expect("a kernel source");
+    versor_engine::kernel::kernels_in(source, None)
         .unwrap()
         .into_iter()
         .map(|k| k.unwrap_or_else(|e| panic!("{}", e.error)))
@@ -778,7 +779,7 @@ fn proven_bounds_in(source: &str, name: &str) -> Vec<f64> {
 
 /// The proven per-entry bounds (in units of u) of a kernel of `core/src/kernels.rs`.
 fn proven_bounds(name: &str) -> Vec<f64> {
-    proven_bounds_in(include_str!("../../core/src/kernels.rs"), name)
+    proven_bounds_in("kernels.rs", name)
 }
 
 /// Over random inputs in the box [−1, 1]⁴ and on the unit sphere, each entry's absolute error
@@ -838,7 +839,7 @@ fn measured_errors_lie_within_the_proven_bounds_f32() {
 
 /// The proven bounds of the vector-rotation kernels of `core/src/rotate.rs`.
 fn proven_rotate_bounds(name: &str) -> Vec<f64> {
-    proven_bounds_in(include_str!("../../core/src/rotate.rs"), name)
+    proven_bounds_in("rotate.rs", name)
 }
 
 /// `v + q0 t + 𝐪 × t` with `t = 2 (𝐪 × v)` (what `rotate_unit` computes) and
