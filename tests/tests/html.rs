@@ -1,7 +1,7 @@
 //! The HTML documents (`versor doc --format html`, and the fragment rustdoc shows): checked in,
 //! current, well-formed, and typeset by a real browser where one is installed.
 
-use versor::docgen::{self, Page};
+use versor_cli::docgen::{self, Page};
 
 /// Every checked-in page, by the path `docgen::shipped_pages` gives it.
 const CHECKED_IN: &[(&str, &str)] = &[
@@ -137,17 +137,26 @@ fn a_failing_file_shows_the_counterexample_in_mathml() {
     let src = include_str!("../../docs/examples/flipped.versor");
     let page = docgen::document_html("flipped.versor", src, &Default::default(), Vec::new());
     xml_elements(&page);
+    // The point's q0, typeset as a number (a fraction, not as text).
+    let r = versor_engine::replay("flipped.versor", src, &Default::default());
+    let Some(versor_engine::check::Verdict::Fails(f)) = r.item("F.2").map(|i| &i.links[0].verdict) else {
+        panic!("(F.2) fails")
+    };
+    let q0 = f.point.iter().find(|(v, _)| r.var_name(*v) == "q0").map(|(_, x)| x).expect("q0");
+    assert!(q0.as_rational().is_some_and(|x| !x.is_integer()), "a fractional q0: {q0}");
+    let q0 =
+        format!("<msub><mi>q</mi><mn>0</mn></msub><mo>=</mo>{}", versor_engine::report::mathml::number(q0));
     for needle in [
         "<span class=\"badge b-fails\">FAILS</span>",
         "<span class=\"badge b-not-verified\">NOT verified</span>",
         "<div class=\"failure\">",
         "entry (1,2) differs",
         "Counterexample (which satisfies (F.1))",
-        // q0 = 1/6 as a fraction, not as text.
-        "<msub><mi>q</mi><mn>0</mn></msub><mo>=</mo><mfrac><mn>1</mn><mn>6</mn></mfrac>",
+        q0.as_str(),
     ] {
         assert!(page.contains(needle), "missing {needle:?}");
     }
+    assert!(q0.contains("<mfrac>"), "{q0}");
     // Not a shipped derivation: no kernels are claimed for it.
     assert!(!page.contains("Generated kernels"));
 }
@@ -266,7 +275,7 @@ mod chromium {
     fn the_annex_page_renders_as_typeset_mathematics() {
         let dir = temp_dir("annex");
         let page = dir.join("derivation.html");
-        std::fs::write(&page, versor::docgen::annex_html()).expect("write the page");
+        std::fs::write(&page, versor_cli::docgen::annex_html()).expect("write the page");
         let Some(rgba) = screenshot(&page, &dir.join("shot.png"), 1200, 2000) else { return };
         let ink = ink(&rgba);
         assert!(ink > 0.02 && ink < 0.6, "the page looks blank or flooded: {:.1}% ink", ink * 100.0);
@@ -301,7 +310,7 @@ addEventListener('load', () => {
   document.body.setAttribute('data-probe', [all.length, mathml, ...fr, ...sub, ...tab].join(' '));
 });
 </script>"#;
-        let html = versor::docgen::annex_html().replace("</body>", &format!("{probe}</body>"));
+        let html = versor_cli::docgen::annex_html().replace("</body>", &format!("{probe}</body>"));
         std::fs::write(&page, html).expect("write the probe page");
         let out = run(bin, &dir, &["--dump-dom".to_string(), "--window-size=1200,2000".to_string()], &page);
         let dom = String::from_utf8_lossy(&out.stdout);

@@ -113,11 +113,13 @@ fn json_report_has_a_stable_schema() {
     let verdict = &item["links"][0]["verdict"];
     assert_eq!(verdict["entry"], "entry (1,2)");
     assert_eq!(verdict["residual"], "-4*q0*q3");
-    assert_eq!(verdict["counterexample"]["q0"], "1/6");
     assert_eq!(verdict["hypotheses"][0], "F.1");
     // The independent checker's certificate: the point, re-evaluated on its own.
     let cert = &item["links"][0]["certificates"][0]["Point"];
     assert_eq!(cert["entry"], 1, "{cert}");
+    let q0 = cert["point"].as_array().unwrap().iter().find(|p| p[0] == "q0").expect("q0 in the certificate");
+    assert_eq!(verdict["counterexample"]["q0"], q0[1], "the reported point is the re-checked one");
+    assert!(verdict["counterexample"]["q0"].as_str().is_some_and(|x| x.contains('/')), "{verdict}");
     assert_ne!(cert["lhs"], cert["rhs"]);
 
     let o = versor(&["verify", "--format", "json"]);
