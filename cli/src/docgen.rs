@@ -120,7 +120,7 @@ pub fn check_current(checked_in: &str) -> Result<(), String> {
 pub const HTML_COMMAND: &str = "cargo run --release -q -- doc --format html --output docs/derivation.html";
 
 /// The command that regenerates `core/src/derivation.html`, the page rustdoc shows as
-/// [`crate::derivation`].
+/// [`versor::derivation`].
 pub const RUSTDOC_COMMAND: &str =
     "cargo run --release -q -- doc --format rustdoc --output core/src/derivation.html";
 
