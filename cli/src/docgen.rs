@@ -96,18 +96,22 @@ pub fn annex_document() -> String {
     markdown::render(&annex_replay(), &annex_options(DOC_COMMAND))
 }
 
-/// The document of any derivation file (no kernels), expanding the given labels.
-pub fn document(name: &str, source: &str, limits: &Limits, expand: Vec<String>) -> String {
-    let r = replay(name, source, limits);
-    let opts = Options {
+/// What a document of the derivation file `name` shows besides its replay.
+fn file_options(name: &str, command: String, expand: Vec<String>, kernels: Vec<KernelSummary>) -> Options {
+    Options {
         title: std::format!("{name}, replayed"),
         source_path: name.to_string(),
-        command: std::format!("versor doc {name}"),
+        command,
         expand,
-        kernels: Vec::new(),
+        kernels,
         conventions: Vec::new(),
-    };
-    markdown::render(&r, &opts)
+    }
+}
+
+/// The document of any derivation file (no kernels), expanding the given labels.
+pub fn document(name: &str, source: &str, limits: &Limits, expand: Vec<String>) -> String {
+    let opts = file_options(name, std::format!("versor doc {name}"), expand, Vec::new());
+    markdown::render(&replay(name, source, limits), &opts)
 }
 
 /// Compares a checked-in `docs/derivation.md` with what `versor doc` writes now; the error names
@@ -156,16 +160,9 @@ pub fn kernels_built_from(source: &str) -> Vec<KernelSummary> {
 
 /// The HTML page of any derivation file, with the kernels of this crate built from it.
 pub fn document_html(name: &str, source: &str, limits: &Limits, expand: Vec<String>) -> String {
-    let r = replay(name, source, limits);
-    let opts = Options {
-        title: std::format!("{name}, replayed"),
-        source_path: name.to_string(),
-        command: std::format!("versor doc {name} --format html"),
-        expand,
-        kernels: kernels_built_from(source),
-        conventions: Vec::new(),
-    };
-    html::render(&r, &opts)
+    let command = std::format!("versor doc {name} --format html");
+    let opts = file_options(name, command, expand, kernels_built_from(source));
+    html::render(&replay(name, source, limits), &opts)
 }
 
 /// A checked-in page: where it lives, the command that writes it, and what it must contain now.

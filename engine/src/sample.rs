@@ -123,7 +123,7 @@ impl Solver<'_> {
             if s.pending.is_empty() {
                 break;
             }
-            if s.univariate()? || s.eliminate_linear() || s.quadric() {
+            if s.univariate()? || s.eliminate_linear() || s.quadric()? {
                 continue;
             }
             s.free()?;
@@ -292,7 +292,8 @@ impl Solver<'_> {
     /// stereographic parametrisation; another quadric by trying small values for all but one
     /// variable until the rest has a rational root, then moving along a random line through
     /// that point (which meets the quadric again at a rational point).
-    fn quadric(&mut self) -> bool {
+    /// `None`: an assignment could not be substituted (a dead end, as in [`Solver::univariate`]).
+    fn quadric(&mut self) -> Option<bool> {
         for n in self.order(self.pending.len()) {
             let p = self.pending[n].clone();
             let vars = self.unknowns(&p);
@@ -311,14 +312,12 @@ impl Solver<'_> {
             if let Some(point) = point {
                 self.pending.remove(n);
                 for (v, x) in vars.iter().zip(point) {
-                    if self.assign(*v, Real::rational(x)).is_none() {
-                        return false;
-                    }
+                    self.assign(*v, Real::rational(x))?;
                 }
-                return true;
+                return Some(true);
             }
         }
-        false
+        Some(false)
     }
 
     fn quadric_point(&mut self, p: &Poly, vars: &[Var]) -> Option<Vec<Rational>> {
@@ -341,10 +340,12 @@ impl Solver<'_> {
                     q = q.substitute(v, &at[k]);
                 }
             }
-            let coeffs: Option<Vec<Rational>> =
-                (0..=q.degree_in(vars[solve])).map(|e| coefficient(&q, vars[solve], e)).collect();
-            let roots = rational_roots(&coeffs?);
-            let Some(root) = roots.first() else { continue };
+            let coeffs: Option<Vec<Real>> = (0..=q.degree_in(vars[solve]))
+                .map(|e| coefficient(&q, vars[solve], e).map(Real::rational))
+                .collect();
+            // Only in the rational pass, so `roots` adjoins no square root: every root is rational.
+            let roots = self.roots(&coeffs?);
+            let Some(root) = roots.first().and_then(Real::as_rational) else { continue };
             at[solve] = root.clone();
             return Some(self.along_a_line(p, vars, at));
         }
@@ -423,37 +424,14 @@ fn coefficient(p: &Poly, v: Var, e: u32) -> Option<Rational> {
     Poly::from_terms(terms).as_constant()
 }
 
-/// The rational roots of Σ cₖ xᵏ by the rational root theorem, when the integer coefficients
+/// The rational roots of Σ cₖ xᵏ (c₀ ≠ 0; [`Solver::roots`] has taken out the root 0 and the
+/// degrees it solves in closed form) by the rational root theorem, when the integer coefficients
 /// are small enough to enumerate divisors cheaply (otherwise fewer or none: a sampler may miss
 /// points, never invent one).
 fn rational_roots(c: &[Rational]) -> Vec<Rational> {
-    let low = c.iter().position(|x| !x.is_zero()).unwrap_or(c.len());
-    let high = c.iter().rposition(|x| !x.is_zero()).unwrap_or(0);
-    let mut roots = if low > 0 && low < c.len() { vec![Rational::zero()] } else { Vec::new() };
-    if low >= high {
-        return roots;
-    }
-    let c = &c[low..=high];
-    if c.len() == 3 {
-        // A quadratic: its rational roots need a square discriminant, no divisor search.
-        let disc = &(&c[1] * &c[1]) - &(&(&c[2] * &c[0]) * &Rational::from(4));
-        if let Some(sq) = disc.is_square() {
-            let two_a = &c[2] + &c[2];
-            for s in [sq.clone(), -sq] {
-                if let Some(x) = (&s - &c[1]).checked_div(&two_a) {
-                    if !roots.contains(&x) {
-                        roots.push(x);
-                    }
-                }
-            }
-        }
-        return roots;
-    }
-    if c.len() == 2 {
-        roots.extend((-&c[0]).checked_div(&c[1]));
-        return roots;
-    }
-    let (Some(a0), Some(an)) = (integer_part(&c[0], c), integer_part(&c[c.len() - 1], c)) else {
+    let mut roots = Vec::new();
+    let (Some(first), Some(last)) = (c.first(), c.last()) else { return roots };
+    let (Some(a0), Some(an)) = (integer_part(first, c), integer_part(last, c)) else {
         return roots;
     };
     let (Some(ps), Some(qs)) = (divisors(a0.unsigned_abs()), divisors(an.unsigned_abs())) else {

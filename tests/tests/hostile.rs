@@ -137,7 +137,7 @@ fn complex_only_refutations_are_not_called_false() {
     assert!(why.contains("over the reals not decided") && !why.contains("the claim is false"), "{why}");
 }
 
-/// The counterexample of a failing claim, re-evaluated by hand: every coordinate of one field.
+/// The failure of claim `label` (the test fails if the claim does not fail).
 fn failure<'r>(r: &'r Replay, label: &str) -> &'r versor_engine::check::Failure {
     match verdict(r, label) {
         Some(Verdict::Fails(f)) => f,

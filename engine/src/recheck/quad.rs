@@ -4,8 +4,6 @@
 //! is a + b√d with a, b rational. The radicand is validated here — an integer > 1 that is not a
 //! square — because only then is a + b√d = 0 equivalent to a = b = 0 and the point real.
 
-use std::fmt;
-
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
@@ -85,12 +83,6 @@ impl Field {
         } else {
             format!("{} {sign} {surd}", x.a)
         }
-    }
-}
-
-impl fmt::Display for Elem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} + {}·√d", self.a, self.b)
     }
 }
 
