@@ -7,6 +7,7 @@
 //! Otherwise the engine looks for a rational point where the hypotheses hold and the sides differ,
 //! re-checked exactly: found, the claim *fails*; not found, it is *undecided*.
 
+use std::cell::Cell;
 use std::collections::HashMap;
 use std::rc::Rc;
 
@@ -155,6 +156,9 @@ pub struct Checker {
     bases: HashMap<Key, Cached<GroebnerBasis>>,
     real: HashMap<Key, Cached<RealBasis>>,
     max_steps: u64,
+    /// What is left of the file's allowance (`max_file_groebner_steps`): every computation
+    /// charges what it used, so a file of many claims cannot take unbounded time in total.
+    file_steps_left: Cell<u64>,
     max_subset_search: usize,
     max_hypotheses: usize,
     nvars: usize,
@@ -177,10 +181,54 @@ impl Checker {
             bases: HashMap::new(),
             real: HashMap::new(),
             max_steps: max_groebner_steps,
+            file_steps_left: Cell::new(u64::MAX),
             max_subset_search: 10,
             max_hypotheses,
             nvars,
             next_fresh: nvars,
+        }
+    }
+
+    /// Bounds the work of all computations from now on together (`max_file_groebner_steps`).
+    pub fn set_file_budget(&mut self, steps: u64) {
+        self.file_steps_left.set(steps);
+    }
+
+    /// A budget for one computation: `max_groebner_steps`, or what is left of the file's.
+    fn budget(&self) -> Budget {
+        Budget::new(self.max_steps.min(self.file_steps_left.get()))
+    }
+
+    /// Charges the file for the work `budget` (from [`Checker::budget`]) recorded.
+    fn spend(&self, start: u64, budget: &Budget) {
+        let used = start - budget.steps_left;
+        self.file_steps_left.set(self.file_steps_left.get().saturating_sub(used));
+    }
+
+    /// Runs `f` with a fresh budget and charges the file for it.
+    fn metered<T>(&self, f: impl FnOnce(&mut Budget) -> T) -> T {
+        let mut budget = self.budget();
+        let start = budget.steps_left;
+        let out = f(&mut budget);
+        self.spend(start, &budget);
+        out
+    }
+
+    /// The message for a computation that ran out: the file's allowance when that is what is
+    /// exhausted, else the computation's.
+    pub fn budget_message(&self, e: &BudgetExceeded) -> String {
+        if self.file_steps_left.get() == 0 {
+            crate::limits::Limits::exceeded_message(
+                "max_file_groebner_steps",
+                "the Gröbner work of the whole file",
+                e.steps,
+            )
+        } else {
+            crate::limits::Limits::exceeded_message(
+                "max_groebner_steps",
+                "the reduction modulo the hypotheses",
+                e.steps,
+            )
         }
     }
 
@@ -222,13 +270,22 @@ impl Checker {
             .collect()
     }
 
+    /// The same set of hypotheses has one key: the first n (n ≤ 64) are the mask of n bits.
+    fn canonical(key: Key) -> Key {
+        match key {
+            Key::Prefix(n) if n < 64 => Key::Mask((1u64 << n) - 1),
+            Key::Prefix(64) => Key::Mask(u64::MAX),
+            k => k,
+        }
+    }
+
     fn cached_basis(&mut self, key: Key) -> Cached<GroebnerBasis> {
+        let key = Self::canonical(key);
         if let Some(b) = self.bases.get(&key) {
             return b.clone();
         }
         let gens = self.generators(key);
-        let mut budget = Budget { steps_left: self.max_steps };
-        let result = GroebnerBasis::new(&gens, &mut budget).map(Rc::new);
+        let result = self.metered(|b| GroebnerBasis::new(&gens, b)).map(Rc::new);
         self.bases.insert(key, result.clone());
         result
     }
@@ -240,6 +297,7 @@ impl Checker {
 
     /// The basis of `key`'s hypotheses closed under the sum-of-squares argument.
     fn real_basis(&mut self, key: Key) -> Cached<RealBasis> {
+        let key = Self::canonical(key);
         if let Some(b) = self.real.get(&key) {
             return b.clone();
         }
@@ -252,7 +310,23 @@ impl Checker {
         let mut basis = (*self.cached_basis(key)?).clone();
         let mut gens = self.generators(key);
         let mut derived = Vec::new();
-        let mut budget = Budget { steps_left: self.max_steps };
+        let mut budget = self.budget();
+        let start = budget.steps_left;
+        let result = self.close_over_reals(&mut basis, &mut gens, &mut derived, &mut budget);
+        self.spend(start, &budget);
+        let no_real_point = result?;
+        Ok(RealBasis { basis, derived, no_real_point })
+    }
+
+    /// The rounds of [`Checker::compute_real_basis`]: `Some(p)` when `p`, in the ideal, is a
+    /// sum of squares plus a positive constant.
+    fn close_over_reals(
+        &self,
+        basis: &mut GroebnerBasis,
+        gens: &mut Vec<Poly>,
+        derived: &mut Vec<Poly>,
+        budget: &mut Budget,
+    ) -> Result<Option<Poly>, BudgetExceeded> {
         for _ in 0..REAL_ROUNDS {
             if basis.is_trivial() {
                 break;
@@ -262,7 +336,7 @@ impl Checker {
                 for cand in [p.clone(), p.neg()] {
                     let Some(sq) = sos::decompose(&cand) else { continue };
                     if sq.constant.is_positive() {
-                        return Ok(RealBasis { basis, derived, no_real_point: Some(cand) });
+                        return Ok(Some(cand));
                     }
                     for s in sq.squares {
                         if !basis.contains(&s) && !new.contains(&s) {
@@ -277,9 +351,9 @@ impl Checker {
             }
             gens.extend(new.iter().cloned());
             derived.extend(new);
-            basis = GroebnerBasis::new(&gens, &mut budget)?;
+            *basis = GroebnerBasis::new(gens, budget)?;
         }
-        Ok(RealBasis { basis, derived, no_real_point: None })
+        Ok(None)
     }
 
     fn all_mask(&self) -> u64 {
@@ -302,7 +376,15 @@ impl Checker {
     /// Whether the hypotheses in force contradict each other (their ideal contains 1), or have no
     /// real point by a sum-of-squares argument. Every hypothesis counts, however many there are.
     pub fn consistency(&mut self) -> Consistency {
-        let key = Key::Prefix(self.hypotheses.len());
+        let n = self.hypotheses.len();
+        // Once the hypotheses before the last ran out of budget, so does (almost always) the
+        // larger set: not trying again keeps a file of hard hypotheses at one budget, not one
+        // per `assume`. Unknown is the conservative answer.
+        let before = Self::canonical(Key::Prefix(n.saturating_sub(1)));
+        if n > 1 && matches!(self.bases.get(&before), Some(Err(_))) {
+            return Consistency::Unknown;
+        }
+        let key = Key::Prefix(n);
         match self.cached_basis(key) {
             Err(_) => return Consistency::Unknown,
             Ok(b) if b.is_trivial() => return Consistency::Contradictory,
@@ -386,13 +468,14 @@ impl Checker {
             plain = self.cached_basis(key)?;
             &plain
         };
-        let mut budget = Budget { steps_left: self.max_steps };
-        for r in residuals {
-            if !basis.reduce_with_budget(r, &mut budget)?.is_zero() {
-                return Ok(false);
+        self.metered(|budget| {
+            for r in residuals {
+                if !basis.reduce_with_budget(r, budget)?.is_zero() {
+                    return Ok(false);
+                }
             }
-        }
-        Ok(true)
+            Ok(true)
+        })
     }
 
     /// The verdict on `lhs = rhs` under the hypotheses in force now, for a claim without divisors.
@@ -422,13 +505,8 @@ impl Checker {
             .into();
         }
         let all = self.all_mask();
-        let budget_msg = |e: BudgetExceeded| {
-            Outcome::from(Verdict::Undecided(format!(
-                "the reduction modulo the hypotheses exceeded its budget of {} steps (limit `max_groebner_steps`); {}",
-                e.steps,
-                crate::limits::Limits::how_to_raise("max_groebner_steps")
-            )))
-        };
+        let budget_msg =
+            |me: &Self, e: BudgetExceeded| Outcome::from(Verdict::Undecided(me.budget_message(&e)));
         if self.inconsistent() {
             return Verdict::Undecided(format!(
                 "the hypotheses in force ({}) have no common real point, so every claim would hold vacuously",
@@ -438,13 +516,13 @@ impl Checker {
         }
         for real in [false, true] {
             match self.reduces_to_zero(Key::Mask(all), real, residuals) {
-                Err(e) => return budget_msg(e),
+                Err(e) => return budget_msg(self, e),
                 Ok(true) => {
                     return match self.smallest_subset(all, real, residuals) {
                         Ok(mask) => {
                             Outcome { verdict: Verdict::HoldsUnder(self.labels(mask)), over_reals: real }
                         }
-                        Err(e) => budget_msg(e),
+                        Err(e) => budget_msg(self, e),
                     };
                 }
                 Ok(false) => {}
@@ -497,8 +575,7 @@ impl Checker {
         let t = Poly::var(Var(u16::try_from(fresh).ok()?));
         let mut gens = generators.to_vec();
         gens.push(Poly::one().sub(&t.mul(r)));
-        let mut budget = Budget { steps_left: self.max_steps };
-        GroebnerBasis::new(&gens, &mut budget).ok().map(|b| b.is_trivial())
+        self.metered(|b| GroebnerBasis::new(&gens, b)).ok().map(|b| b.is_trivial())
     }
 
     fn refute(

@@ -19,8 +19,11 @@ pub struct Limits {
     pub max_degree: u32,
     /// Terms of any polynomial the engine builds (checked before a product is expanded).
     pub max_terms: usize,
-    /// Reduction steps one Gröbner-basis computation may take.
+    /// Work units one Gröbner-basis computation or reduction may take: a unit per term it
+    /// produces and per 64 bits of that term's coefficients, so the count tracks time.
     pub max_groebner_steps: u64,
+    /// The same work units for all the computations of one file together.
+    pub max_file_groebner_steps: u64,
     /// Hypotheses in force for one claim (subsets are searched to name the smallest set needed).
     pub max_hypotheses: usize,
     /// Readings of one claim with unbracketed `×` chains (each chain of n operands has
@@ -46,7 +49,8 @@ impl Default for Limits {
             max_exponent: 64,
             max_degree: 128,
             max_terms: 200_000,
-            max_groebner_steps: 200_000,
+            max_groebner_steps: 2_000_000,
+            max_file_groebner_steps: 20_000_000,
             max_hypotheses: 16,
             max_readings: 64,
             max_kernel_ops: 4_096,
@@ -60,12 +64,13 @@ impl Limits {
     /// The names accepted by [`Limits::set`], with a one-line meaning each (for `--help` and docs).
     pub const NAMES: &'static [(&'static str, &'static str)] = &[
         ("max_file_bytes", "bytes of source text"),
-        ("max_nesting", "nesting depth of one expression"),
+        ("max_nesting", "nesting depth of one expression (at most 1024)"),
         ("max_number_digits", "digits in one number literal"),
         ("max_exponent", "absolute value of a written exponent"),
         ("max_degree", "total degree of any polynomial built"),
         ("max_terms", "terms of any polynomial built"),
-        ("max_groebner_steps", "reduction steps of one Gröbner-basis computation"),
+        ("max_groebner_steps", "work units of one Gröbner-basis computation or reduction"),
+        ("max_file_groebner_steps", "work units of all Gröbner computations of one file"),
         ("max_hypotheses", "hypotheses in force for one claim"),
         ("max_readings", "readings of a claim with unbracketed × chains"),
         ("max_kernel_ops", "operations of one generated kernel"),
@@ -78,7 +83,15 @@ impl Limits {
         let too_big = || format!("{value} is too large for limit `{name}`");
         match name {
             "max_file_bytes" => self.max_file_bytes = usize::try_from(value).map_err(|_| too_big())?,
-            "max_nesting" => self.max_nesting = usize::try_from(value).map_err(|_| too_big())?,
+            "max_nesting" => {
+                // Parsing, lowering, the re-check and the reports recurse once per level; at
+                // 1,024 levels that fits the 8 MiB of a main thread (tested at the bound), at
+                // 100,000 it does not.
+                if value > 1_024 {
+                    return Err(format!("limit `max_nesting` is at most 1024, not {value}"));
+                }
+                self.max_nesting = value as usize
+            }
             "max_number_digits" => self.max_number_digits = usize::try_from(value).map_err(|_| too_big())?,
             "max_exponent" => self.max_exponent = u32::try_from(value).map_err(|_| too_big())?,
             "max_degree" => {
@@ -90,6 +103,7 @@ impl Limits {
             }
             "max_terms" => self.max_terms = usize::try_from(value).map_err(|_| too_big())?,
             "max_groebner_steps" => self.max_groebner_steps = value,
+            "max_file_groebner_steps" => self.max_file_groebner_steps = value,
             "max_hypotheses" => {
                 if value > 30 {
                     return Err(format!("limit `max_hypotheses` is at most 30, not {value}"));
@@ -123,5 +137,23 @@ impl Limits {
     /// The hint appended to every limit diagnostic.
     pub fn how_to_raise(name: &str) -> String {
         format!("raise it with `versor verify --limit {name}=N`, or `limits({name} = N)` in the macro")
+    }
+
+    /// The one wording of a budget that ran out: `what` (a computation) used all `used` units
+    /// of the limit `name`, and how to raise it.
+    pub fn exceeded_message(name: &str, what: &str, used: u64) -> String {
+        format!(
+            "{what} used its whole budget of {used} work units (limit `{name}`); {}",
+            Limits::how_to_raise(name)
+        )
+    }
+
+    /// The bounds every product is checked against, from these limits.
+    pub fn bounds(&self) -> crate::value::Bounds {
+        crate::value::Bounds {
+            max_degree: self.max_degree.min(255),
+            max_terms: self.max_terms,
+            max_bits: self.max_constant_bits.min(1 << 20),
+        }
     }
 }

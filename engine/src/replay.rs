@@ -235,11 +235,7 @@ impl Replay {
 }
 
 fn bounds(limits: &Limits) -> Bounds {
-    Bounds {
-        max_degree: limits.max_degree.min(255),
-        max_terms: limits.max_terms,
-        max_bits: limits.max_constant_bits.min(1 << 20),
-    }
+    limits.bounds()
 }
 
 /// Replays a derivation: parses, checks every statement, and collects all diagnostics.
@@ -268,6 +264,7 @@ pub fn replay_focused(file_name: &str, source: &str, limits: &Limits, focus: Opt
         checking: true,
         skeletons: HashMap::new(),
     };
+    r.checker.set_file_budget(limits.max_file_groebner_steps);
     if source.len() > limits.max_file_bytes {
         r.diags.push(
             Diagnostic::error(
@@ -736,26 +733,7 @@ impl<'s> Replayer<'s> {
     fn eval_diag(&self, e: &EvalError) -> Diagnostic {
         match e {
             EvalError::Limit { span, what } => {
-                let (name, msg) = match what {
-                    crate::algebra::LimitExceeded::Degree { limit, needed } => (
-                        "max_degree",
-                        format!(
-                            "this product has degree {needed}, more than the limit `max_degree` = {limit}"
-                        ),
-                    ),
-                    crate::algebra::LimitExceeded::Bits { limit, needed } => (
-                        "max_constant_bits",
-                        format!(
-                            "this product's coefficients could need {needed} bits, more than the limit `max_constant_bits` = {limit}"
-                        ),
-                    ),
-                    crate::algebra::LimitExceeded::Terms { limit, needed } => (
-                        "max_terms",
-                        format!(
-                            "this product would have up to {needed} terms, more than the limit `max_terms` = {limit}"
-                        ),
-                    ),
-                };
+                let (name, msg) = (what.name(), what.to_string());
                 Diagnostic::error("limit", *span, msg)
                     .with_label("too large to expand")
                     .with_note(Limits::how_to_raise(name))

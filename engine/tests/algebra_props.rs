@@ -338,10 +338,12 @@ proptest! {
         prop_assert_eq!(g.reduce(&np), np.clone());
         prop_assert_eq!(g.reduce(&(&p + &r)), &np + &g.reduce(&r));
         prop_assert!(g.contains(&(&p - &np)));
-        // No term of a normal form is divisible by a leading monomial of the basis.
+        // No term of a normal form is divisible by a leading monomial of the basis (in its
+        // block order: an eliminated variable, then grevlex).
+        let leads = g.leading_monomials();
         for (t, _) in np.terms() {
-            for b in g.polys() {
-                prop_assert!(!b.leading().unwrap().0.divides(t));
+            for lm in &leads {
+                prop_assert!(!lm.divides(t));
             }
         }
         // A combination of the generators is in the ideal.
@@ -354,30 +356,40 @@ proptest! {
     fn groebner_basis_is_reduced_and_unique(gens in ideal(), extra in poly3()) {
         let Some(g) = basis_of(&gens) else { return Ok(()) };
         let polys = g.polys();
+        let leads = g.leading_monomials();
+        prop_assert_eq!(leads.len(), polys.len());
         for (i, b) in polys.iter().enumerate() {
             prop_assert!(b.is_canonical());
-            prop_assert!(b.leading().unwrap().1.is_one(), "not monic: {:?}", b);
-            for (j, other) in polys.iter().enumerate() {
+            let lead = b.terms().iter().find(|(t, _)| *t == leads[i]);
+            prop_assert!(lead.is_some_and(|(_, c)| c.is_one()), "not monic: {:?}", b);
+            for (j, lm) in leads.iter().enumerate() {
                 if i != j {
-                    let lm = other.leading().unwrap().0;
                     prop_assert!(b.terms().iter().all(|(t, _)| !lm.divides(t)), "not inter-reduced: {:?}", polys);
                 }
             }
         }
-        prop_assert!(polys.windows(2).all(|w| w[0].leading().unwrap().0 > w[1].leading().unwrap().0));
+        // Eliminated variables first, by index, then the rest by grevlex, largest first.
+        let n = g.eliminated().count();
+        prop_assert!(g.eliminated().zip(g.eliminated().skip(1)).all(|(a, b)| a < b));
+        prop_assert!(leads[n..].windows(2).all(|w| w[0] > w[1]));
         if g.is_trivial() {
             prop_assert_eq!(polys, &[Poly::one()][..]);
         }
-        // The same ideal, presented differently, has the same basis.
+        // The same ideal, presented differently, has a basis of the same ideal (which variables
+        // are eliminated can depend on the presentation, so the basis itself may differ): each
+        // contains the other's polynomials.
+        let same = |a: &GroebnerBasis, b: &GroebnerBasis| {
+            a.polys().iter().all(|p| b.contains(p)) && b.polys().iter().all(|p| a.contains(p))
+        };
         let mut rev = gens.clone();
         rev.reverse();
-        prop_assert_eq!(basis_of(&rev), Some(g.clone()));
-        prop_assert_eq!(basis_of(polys), Some(g.clone()));
+        prop_assert!(basis_of(&rev).is_some_and(|b| same(&b, &g)));
+        prop_assert!(basis_of(polys).is_some_and(|b| same(&b, &g)));
         let mut more = gens.clone();
         more.push(&gens[0] * &extra);
         more.push(gens[0].scale(&Rational::from_i64(-4)));
         if let Some(g2) = basis_of(&more) {
-            prop_assert_eq!(g2, g);
+            prop_assert!(same(&g2, &g));
         }
     }
 }

@@ -120,6 +120,70 @@ fn reduction_and_hypothesis_budgets_give_undecided_never_holds() {
     assert_eq!(r.item("X.1").unwrap().links[0].verdict, Verdict::HoldsUnder(vec!["H.1".into()]));
 }
 
+/// Hard algebra ends in a verdict or a clean, labelled budget error, never a hang: cyclic-5,
+/// five dense quadrics in eight variables (only the consistency check at each `assume`), and a
+/// 65,536-term residual that every term of which contains the hypothesis `h = 0`.
+#[test]
+fn hard_algebra_is_decided_or_refused_by_the_work_budget() {
+    let cyclic5 = "symbols a b c d e
+(H.1) assume a + b + c + d + e = 0
+(H.2) assume a b + b c + c d + d e + e a = 0
+(H.3) assume a b c + b c d + c d e + d e a + e a b = 0
+(H.4) assume a b c d + b c d e + c d e a + d e a b + e a b c = 0
+(H.5) assume a b c d e = 1
+(C.1) a^5 + b^5 = 0
+";
+    let r = replay("t.versor", cyclic5, &Limits::default());
+    // Decided as far as it can be (not in the ideal), or refused by the budget: never holds.
+    let v = &r.item("C.1").unwrap().links[0].verdict;
+    assert!(matches!(v, Verdict::Undecided(_)), "{v:?}");
+
+    // Dense quadrics: deterministic coefficients 1..9.
+    let vars: Vec<String> = (0..8).map(|i| format!("x{i}")).collect();
+    let mut src = format!("symbols {}\n", vars.join(" "));
+    let mut k = 0u32;
+    for h in 1..=5 {
+        let mut terms = Vec::new();
+        for i in 0..8 {
+            for j in i..8 {
+                k += 1;
+                terms.push(format!("{} {} {}", (k * 7 + h) % 9 + 1, vars[i], vars[j]));
+            }
+            terms.push(format!("{} {}", (k * 5 + i as u32) % 9 + 1, vars[i]));
+        }
+        src.push_str(&format!("(H.{h}) assume {} = {}\n", terms.join(" + "), h + 1));
+    }
+    src.push_str("(C.1) x0 = x0 + x1 - x1\n");
+    let r = replay("t.versor", &src, &Limits::default());
+    assert!(r.item("C.1").unwrap().links[0].verdict.holds());
+
+    // h·(a0 + b0)⋯(a15 + b15) = 0 under h = 0: 65,536 terms, each divisible by h.
+    let n = 16;
+    let syms: Vec<String> = (0..n).map(|i| format!("a{i} b{i}")).collect();
+    let prod: String = (0..n).map(|i| format!("(a{i} + b{i})")).collect();
+    let src = format!("symbols h {}\n(H.1) assume h = 0\n(C.1) h {prod} = 0\n", syms.join(" "));
+    let r = replay("t.versor", &src, &Limits::default());
+    assert_eq!(r.item("C.1").unwrap().links[0].verdict, Verdict::HoldsUnder(vec!["H.1".into()]));
+}
+
+/// The file's allowance bounds all claims together: with room for a few, the later copies of
+/// the same claim are undecided and name `max_file_groebner_steps`.
+#[test]
+fn the_work_of_a_whole_file_is_bounded() {
+    let head = "symbols x y z\n(H.1) assume x² + y² + z² = 1\n(H.2) assume x y z = 1/8\n";
+    let claims: String = (1..=30).map(|i| format!("(C.{i}) (x² + y² + z²)³ x y z = 1/8\n")).collect();
+    let src = format!("{head}{claims}");
+    let r = replay("t.versor", &src, &Limits::default());
+    assert!(r.item("C.1").unwrap().links[0].verdict.holds());
+    let limits = Limits { max_file_groebner_steps: 3_000, ..Limits::default() };
+    let r = replay("t.versor", &src, &limits);
+    let last = &r.item("C.30").unwrap().links[0].verdict;
+    assert!(
+        matches!(last, Verdict::Undecided(why) if why.contains("`max_file_groebner_steps`") && why.contains("--limit")),
+        "{last:?}"
+    );
+}
+
 #[test]
 fn deep_and_long_inputs_do_not_overflow_the_stack() {
     for src in [
@@ -132,6 +196,27 @@ fn deep_and_long_inputs_do_not_overflow_the_stack() {
         let r = replay("t.versor", &src, &Limits::default());
         assert!(r.diagnostics.iter().any(|d| d.is_error()) || r.verified(), "{:?}", &src[..40]);
     }
+}
+
+/// `max_nesting` has an upper bound, and at that bound the deepest inputs it allows (a flat sum,
+/// nested brackets) are checked without overflowing the stack of a main thread (8 MiB).
+#[test]
+fn max_nesting_is_bounded_and_safe_at_its_bound() {
+    let mut limits = Limits::default();
+    assert!(limits.set("max_nesting", 1_025).unwrap_err().contains("at most 1024"));
+    limits.set("max_nesting", 1_024).unwrap();
+    let n = 1_000;
+    let sum = format!("symbols a\n(X.1) {} = {n} a\n", vec!["a"; n].join(" + "));
+    let deep = format!("symbols a\n(X.1) {}a{} = a\n", "(".repeat(n), ")".repeat(n));
+    let run = std::thread::Builder::new()
+        .stack_size(8 << 20)
+        .spawn(move || {
+            let a = replay("t.versor", &sum, &limits).verified();
+            let b = replay("t.versor", &deep, &limits).verified();
+            (a, b)
+        })
+        .unwrap();
+    assert_eq!(run.join().unwrap(), (true, true));
 }
 
 const PIECES: &[&str] = &[

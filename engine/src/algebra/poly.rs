@@ -49,6 +49,37 @@ pub enum LimitExceeded {
     },
 }
 
+impl LimitExceeded {
+    /// The name of the limit (as in `Limits::NAMES`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            LimitExceeded::Degree { .. } => "max_degree",
+            LimitExceeded::Bits { .. } => "max_constant_bits",
+            LimitExceeded::Terms { .. } => "max_terms",
+        }
+    }
+}
+
+/// What was too large, naming the limit and its value (the hint for raising it is
+/// `Limits::how_to_raise(self.name())`).
+impl fmt::Display for LimitExceeded {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LimitExceeded::Degree { limit, needed } => {
+                write!(f, "this product has degree {needed}, more than the limit `max_degree` = {limit}")
+            }
+            LimitExceeded::Bits { limit, needed } => write!(
+                f,
+                "this product's coefficients could need {needed} bits, more than the limit `max_constant_bits` = {limit}"
+            ),
+            LimitExceeded::Terms { limit, needed } => write!(
+                f,
+                "this product would have up to {needed} terms, more than the limit `max_terms` = {limit}"
+            ),
+        }
+    }
+}
+
 /// How [`Poly::display`] renders coefficients, exponents, signs and products.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PolyStyle {

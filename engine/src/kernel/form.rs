@@ -75,11 +75,7 @@ pub(crate) fn plan(
     span: proc_macro2::Span,
     errs: &Errs,
 ) -> Result<Plan, KernelError> {
-    let bounds = Bounds {
-        max_degree: limits.max_degree.min(255),
-        max_terms: limits.max_terms,
-        max_bits: limits.max_constant_bits.min(1 << 20),
-    };
+    let bounds = limits.bounds();
     let value = &*claim.lhs;
     let label = &claim.label;
     let quats: Vec<&Input> = inputs.iter().filter(|i| i.shape == Shape::Quaternion).collect();
@@ -210,11 +206,7 @@ fn unit(
     let basis = GroebnerBasis::new(&gens, &mut budget).map_err(|e| {
         errs.at(
             span,
-            format!(
-                "the reduction exceeded its budget of {} steps; {}",
-                e.steps,
-                Limits::how_to_raise("max_groebner_steps")
-            ),
+            Limits::exceeded_message("max_groebner_steps", "the reduction modulo the unit norm", e.steps),
         )
     })?;
     let value = &*claim.lhs;
@@ -230,7 +222,7 @@ fn unit(
     let verdict = match (assumed, value.residual(&reduced, bounds)) {
         (Err(why), _) => Verdict::Undecided(why),
         (Ok(()), Ok(res)) => checker.check(value, &reduced, &res),
-        (Ok(()), Err(e)) => Verdict::Undecided(format!("{e:?}")),
+        (Ok(()), Err(e)) => Verdict::Undecided(format!("{e}; {}", Limits::how_to_raise(e.name()))),
     };
     if !verdict.holds() {
         let why = match &verdict {
