@@ -8,7 +8,10 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use versor_engine::replay::replay_unchecked;
 use versor_engine::{ANNEX_A, Limits, replay};
+
+const TRIPLE: &str = include_str!("triple-composition.versor");
 
 /// A derivation stating R(q1 ∘ … ∘ qn) = R(q1) ⋯ R(qn) for the homogeneous R of (A.38):
 /// 4n variables, degree 2n.
@@ -50,6 +53,23 @@ fn benches(c: &mut Criterion) {
     // The front end alone, to split the replay's time between reading and checking.
     g.bench_function("annex-a: parse only", |b| {
         b.iter(|| black_box(versor_engine::syntax::parse(black_box(ANNEX_A), &limits)))
+    });
+    // What the independent re-check of every verdict costs on top of the engine's own checks.
+    g.bench_function("annex-a: parse + check, without the re-check", |b| {
+        b.iter(|| black_box(replay_unchecked("annex-a.versor", black_box(ANNEX_A), &limits, None)))
+    });
+    g.finish();
+
+    // Issue 12's ideal-membership case, also run by Singular in `benches/singular.sh`.
+    let mut g = c.benchmark_group("triple composition: U(a∘b∘c) U(a∘b∘c)ᵀ = I under three unit norms");
+    g.measurement_time(Duration::from_secs(5)).sample_size(10);
+    let r = replay("triple-composition.versor", TRIPLE, &limits);
+    assert!(r.verified(), "{:?}", r.diagnostics);
+    g.bench_function("replay with the re-check", |b| {
+        b.iter(|| black_box(replay("triple-composition.versor", black_box(TRIPLE), &limits)))
+    });
+    g.bench_function("replay without the re-check", |b| {
+        b.iter(|| black_box(replay_unchecked("triple-composition.versor", black_box(TRIPLE), &limits, None)))
     });
     g.finish();
 

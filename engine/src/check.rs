@@ -470,7 +470,7 @@ impl Checker {
         };
         self.metered(|budget| {
             for r in residuals {
-                if !basis.reduce_with_budget(r, budget)?.is_zero() {
+                if !basis.reduces_to_zero(r, budget)? {
                     return Ok(false);
                 }
             }
@@ -533,6 +533,13 @@ impl Checker {
 
     /// The smallest subset of `all` modulo which the residuals vanish: exhaustive by size for
     /// up to `max_subset_search` hypotheses, else greedy removal (minimal, perhaps not minimum).
+    ///
+    /// Ideal membership is monotone (a residual outside the ideal of a set is outside the ideal
+    /// of each of its subsets), which orders the search so that the common answers cost few
+    /// bases: one hypothesis alone is tried first; then every hypothesis whose removal from
+    /// `all` breaks the claim is necessary, and when those necessary ones suffice they are the
+    /// answer (a claim needing all of n hypotheses costs n + 1 tests, not 2ⁿ − 1); otherwise only
+    /// supersets of them are searched. Every answer is a set that was tested and works.
     fn smallest_subset(&mut self, all: u64, real: bool, residuals: &[Poly]) -> Result<u64, BudgetExceeded> {
         let n = self.hypotheses.len();
         // A subset whose real closure works but whose plain basis would too is found plain first.
@@ -540,24 +547,45 @@ impl Checker {
             Ok(me.reduces_to_zero(Key::Mask(m), false, residuals)?
                 || real && me.reduces_to_zero(Key::Mask(m), true, residuals)?)
         };
-        if n <= self.max_subset_search {
-            let mut masks: Vec<u64> = (1..=all).collect();
-            masks.sort_by_key(|m| (m.count_ones(), *m));
-            for m in masks {
-                if works(self, m)? {
-                    return Ok(m);
-                }
+        let bits: Vec<u64> = (0..n).map(|i| 1u64 << i).filter(|b| all & b != 0).collect();
+        for &b in &bits {
+            if works(self, b)? {
+                return Ok(b);
             }
+        }
+        if bits.len() <= 2 {
+            // No single one works: the answer is the pair, i.e. all of them.
             return Ok(all);
         }
-        let mut mask = all;
-        for i in 0..n {
-            let without = mask & !(1 << i);
-            if without != 0 && works(self, without)? {
-                mask = without;
+        if n > self.max_subset_search {
+            let mut mask = all;
+            for &b in &bits {
+                let without = mask & !b;
+                if without != 0 && works(self, without)? {
+                    mask = without;
+                }
+            }
+            return Ok(mask);
+        }
+        let mut necessary = 0u64;
+        for &b in &bits {
+            if !works(self, all & !b)? {
+                necessary |= b;
             }
         }
-        Ok(mask)
+        if necessary != 0 && works(self, necessary)? {
+            return Ok(necessary);
+        }
+        let mut masks: Vec<u64> = (1..=all)
+            .filter(|m| m & all == *m && m & necessary == necessary && m.count_ones() >= 2)
+            .collect();
+        masks.sort_by_key(|m| (m.count_ones(), *m));
+        for m in masks {
+            if m != necessary && works(self, m)? {
+                return Ok(m);
+            }
+        }
+        Ok(all)
     }
 
     /// Whether `r` vanishes wherever all of `generators` vanish (over ℂ): by the Rabinowitsch
@@ -967,6 +995,36 @@ mod tests {
         assert_eq!(
             (rat(&f.lhs_value), rat(&f.rhs_value)),
             (Rational::new(3, 1).unwrap(), Rational::new(4, 1).unwrap())
+        );
+    }
+
+    #[test]
+    fn the_necessary_hypotheses_are_found_and_tested_together() {
+        // x + y + z = 0 follows from (A) x = 0, (B) y = 0, (C) z = 0 together and from no two
+        // of them; (U) is unrelated. The answer is the three, found as the necessary set.
+        let mut ch = Checker::new(10_000, 4);
+        ch.assume_ok(hyp("A", vec![v(0)]));
+        ch.assume_ok(hyp("U", vec![v(3).mul(&v(3)).sub(&c(1))]));
+        ch.assume_ok(hyp("B", vec![v(1)]));
+        ch.assume_ok(hyp("C", vec![v(2)]));
+        let sum = v(0).add(&v(1)).add(&v(2));
+        assert_eq!(
+            verdict(&mut ch, sum, c(0)),
+            Verdict::HoldsUnder(vec!["A".into(), "B".into(), "C".into()])
+        );
+        // x = 0 follows from (A) alone, or from (B) and (D) x = y together: no hypothesis is
+        // necessary, and the smallest set is still found.
+        let mut ch = Checker::new(10_000, 4);
+        ch.assume_ok(hyp("B", vec![v(1)]));
+        ch.assume_ok(hyp("D", vec![v(0).sub(&v(1))]));
+        ch.assume_ok(hyp("U", vec![v(3).mul(&v(3)).sub(&c(1))]));
+        ch.assume_ok(hyp("A", vec![v(0)]));
+        assert_eq!(verdict(&mut ch, v(0), c(0)), Verdict::HoldsUnder(vec!["A".into()]));
+        // x + y + u·y = 0 follows from (B) with (D), or from (B) with (A): two minimum sets, and
+        // the first in file order is named.
+        assert_eq!(
+            verdict(&mut ch, v(0).add(&v(1)).add(&v(3).mul(&v(1))), c(0)),
+            Verdict::HoldsUnder(vec!["B".into(), "D".into()])
         );
     }
 

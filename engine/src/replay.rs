@@ -253,6 +253,16 @@ pub const NOT_CHECKED: &str = "not checked: this replay checked only the claims 
 /// *undecided* ([`NOT_CHECKED`]) and no values. The kernel macro uses this: it needs one claim,
 /// and checking the rest of a file it does not build from would be most of its cost.
 pub fn replay_focused(file_name: &str, source: &str, limits: &Limits, focus: Option<&[String]>) -> Replay {
+    let mut replay = replay_unchecked(file_name, source, limits, focus);
+    // Every verdict is re-checked independently before anyone reads it.
+    crate::certify::certify(&mut replay);
+    replay
+}
+
+/// The replay without the independent re-check of its verdicts: only for measuring what the
+/// re-check costs (`benches/engine.rs`). Nothing that reports a verdict may use it.
+#[doc(hidden)]
+pub fn replay_unchecked(file_name: &str, source: &str, limits: &Limits, focus: Option<&[String]>) -> Replay {
     let mut r = Replayer {
         source,
         limits,
@@ -294,10 +304,7 @@ pub fn replay_focused(file_name: &str, source: &str, limits: &Limits, focus: Opt
         let item = r.statement(stmt);
         r.items.push(item);
     }
-    let mut replay = r.finish(file_name, file);
-    // Every verdict is re-checked independently before anyone reads it.
-    crate::certify::certify(&mut replay);
-    replay
+    r.finish(file_name, file)
 }
 
 struct Replayer<'s> {

@@ -138,7 +138,7 @@ pub(crate) fn divide_with_quotients(
 ) -> Result<(Poly, Vec<Poly>), BudgetExceeded> {
     let mut meter = Meter { budget, used: 0 };
     let mut steps = Vec::new();
-    let result = divide(basis, p, &mut meter, true, Some(&mut steps));
+    let result = divide(basis, p, &mut meter, true, Some(&mut steps), false);
     *used += meter.used;
     let r = result.map_err(|_| BudgetExceeded { steps: *used })?;
     let mut terms: Vec<Vec<Term>> = vec![Vec::new(); basis.len()];
@@ -174,16 +174,22 @@ fn term_at<'x>(
 /// `Stop::Overflow`; without, that divisor is simply not used for that term, so the result is
 /// still congruent to `p` (sound), only possibly not fully reduced.
 fn normal_form(basis: &[Poly], p: &Poly, meter: &mut Meter<'_>, strict: bool) -> Result<Poly, Stop> {
-    divide(basis, p, meter, strict, None)
+    divide(basis, p, meter, strict, None, false)
 }
 
 /// [`normal_form`], recording each step `p −= c·t·basis[k]` as `(k, t, c)` in `quotients`.
+///
+/// With `leading_only`, it stops at the first term that no leading monomial divides and returns
+/// that term alone: terms reach the remainder largest first and never leave it, so that term is
+/// the normal form's leading term, and the result is zero exactly when the normal form is (a
+/// membership test that fails stops early instead of reducing the whole polynomial).
 fn divide(
     basis: &[Poly],
     p: &Poly,
     meter: &mut Meter<'_>,
     strict: bool,
     mut quotients: Option<&mut Vec<(usize, Monomial, Rational)>>,
+    leading_only: bool,
 ) -> Result<Poly, Stop> {
     meter.charge(cost(p.len(), p.max_coefficient_bits()))?;
     if p.is_zero() || basis.is_empty() {
@@ -261,6 +267,9 @@ fn divide(
             break;
         }
         if !reduced {
+            if leading_only {
+                return Ok(Poly::term(m, coef));
+            }
             rem.push((m, coef));
         }
     }
@@ -530,9 +539,21 @@ impl GroebnerBasis {
         run(&mut meter).map_err(|_| meter.exceeded())
     }
 
+    /// Whether `p` reduces to 0, charging the work to `budget`. The same answer as
+    /// `reduce_with_budget(p)?.is_zero()`, but a polynomial outside the ideal costs only the
+    /// reduction down to its normal form's leading term.
+    pub fn reduces_to_zero(&self, p: &Poly, budget: &mut Budget) -> Result<bool, BudgetExceeded> {
+        let mut meter = Meter { budget, used: 0 };
+        let run = |meter: &mut Meter<'_>| -> Result<bool, Stop> {
+            let q = substitute(&self.elim, p, meter, false)?;
+            Ok(divide(&self.rest, &q, meter, false, None, true)?.is_zero())
+        };
+        run(&mut meter).map_err(|_| meter.exceeded())
+    }
+
     /// Whether `p` is in the ideal (its normal form is 0).
     pub fn contains(&self, p: &Poly) -> bool {
-        self.reduce(p).is_zero()
+        self.reduces_to_zero(p, &mut Budget::new(u64::MAX)).unwrap_or(false)
     }
 }
 
@@ -736,6 +757,20 @@ mod tests {
         assert!(!empty.contains(&p));
         assert!(empty.contains(&Poly::zero()));
         assert!(!basis(std::slice::from_ref(&x)).is_trivial());
+    }
+
+    #[test]
+    fn the_early_membership_test_agrees_with_the_full_reduction() {
+        let (x, y, z) = (q(0), q(1), q(2));
+        let g = basis(&[&(&x * &x) - &y, &(&y * &z) - &k(1)]);
+        let members = [&(&x * &x) - &y, &(&(&x * &x) * &z) - &k(1), &(&(&y * &z) - &k(1)) * &(&x + &z)];
+        let others = [x.clone(), &(&x * &x) - &z, &(&(&(&y * &z) - &k(1)) * &(&x + &z)) + &(&z * &z)];
+        for p in members.iter().chain(&others) {
+            let full = g.reduce(p).is_zero();
+            assert_eq!(g.reduces_to_zero(p, &mut Budget::new(u64::MAX)).unwrap(), full, "{}", ascii(p));
+            assert_eq!(g.contains(p), full);
+        }
+        assert!(members.iter().all(|p| g.contains(p)) && !others.iter().any(|p| g.contains(p)));
     }
 
     #[test]

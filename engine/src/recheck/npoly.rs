@@ -13,12 +13,14 @@
 use std::cell::RefCell;
 use std::cmp::Ordering;
 use std::collections::HashMap;
+use std::collections::hash_map::Entry;
 use std::fmt;
 use std::marker::PhantomData;
 use std::rc::Rc;
 
 use num_rational::BigRational;
 use num_traits::Zero;
+use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 
 pub use super::rat::Q;
@@ -57,16 +59,20 @@ impl Sym {
     }
 }
 
+/// Factors stored inline: the re-check's products reach degree 12 in a dozen symbols (three
+/// composed quaternions), and a monomial that spills to the heap costs an allocation per term.
+const INLINE_FACTORS: usize = 8;
+
 /// A monomial: `(symbol, exponent)` pairs sorted by symbol, every exponent ≥ 1 (empty is 1).
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
-pub struct Monomial(SmallVec<[(Sym, u32); 4]>);
+pub struct Monomial(SmallVec<[(Sym, u32); INLINE_FACTORS]>);
 
 impl Monomial {
     /// From pairs in any order; exponents of a repeated symbol add, zero exponents are dropped.
     pub fn from_factors(factors: impl IntoIterator<Item = (Sym, u32)>) -> Monomial {
-        let mut v: SmallVec<[(Sym, u32); 4]> = factors.into_iter().filter(|f| f.1 > 0).collect();
+        let mut v: SmallVec<[(Sym, u32); INLINE_FACTORS]> = factors.into_iter().filter(|f| f.1 > 0).collect();
         v.sort_by_key(|f| f.0);
-        let mut out: SmallVec<[(Sym, u32); 4]> = SmallVec::with_capacity(v.len());
+        let mut out: SmallVec<[(Sym, u32); INLINE_FACTORS]> = SmallVec::with_capacity(v.len());
         for (s, e) in v {
             match out.last_mut() {
                 Some(last) if last.0 == s => last.1 = last.1.checked_add(e).expect("exponent overflow"),
@@ -320,14 +326,113 @@ impl NPoly {
         if let Some(c) = self.as_constant_q() {
             return other.scale_q(&c);
         }
-        let (small, large) = if self.len() <= other.len() { (self, other) } else { (other, self) };
-        let mut out = Vec::with_capacity(small.len() * large.len());
-        for (ma, ca) in &small.terms {
-            for (mb, cb) in &large.terms {
-                out.push((ma.mul(mb), ca.mul(cb)));
+        NPoly::sum_of_products(&[(self, other, false)])
+    }
+
+    /// `Σ ±aₖ·bₖ` (minus where the flag is set), with every term product accumulated in one
+    /// table: a matrix entry or a dot product forms its distinct monomials once, instead of one
+    /// sorted polynomial per product and per partial sum.
+    pub fn sum_of_products(pairs: &[(&NPoly, &NPoly, bool)]) -> NPoly {
+        if let Some(p) = NPoly::sum_of_products_packed(pairs) {
+            return p;
+        }
+        let n: usize = pairs.iter().map(|(a, b, _)| a.len().saturating_mul(b.len())).sum();
+        let mut acc: FxHashMap<Monomial, Q> =
+            FxHashMap::with_capacity_and_hasher(n.min(1 << 16), Default::default());
+        for &(a, b, minus) in pairs {
+            for (ma, ca) in &a.terms {
+                for (mb, cb) in &b.terms {
+                    let c = if minus { ca.mul(cb).neg() } else { ca.mul(cb) };
+                    match acc.entry(ma.mul(mb)) {
+                        Entry::Occupied(mut e) => {
+                            let sum = e.get().add(&c);
+                            *e.get_mut() = sum;
+                        }
+                        Entry::Vacant(e) => {
+                            e.insert(c);
+                        }
+                    }
+                }
             }
         }
-        NPoly::from_terms(out)
+        let mut out: Vec<(Monomial, Q)> = acc.into_iter().filter(|t| !t.1.is_zero()).collect();
+        // Distinct monomials: an unstable sort is canonical.
+        out.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        NPoly::of_sorted(out)
+    }
+
+    /// [`NPoly::sum_of_products`] with each monomial packed into one `u128`, eight bits per
+    /// symbol, when the operands have at most 16 symbols and no product's exponent can pass 255:
+    /// a product of monomials is then one addition (no field carries into the next), and the
+    /// table is keyed by an integer. `None` when the operands do not fit.
+    fn sum_of_products_packed(pairs: &[(&NPoly, &NPoly, bool)]) -> Option<NPoly> {
+        let mut syms: Vec<Sym> = Vec::new();
+        for (a, b, _) in pairs {
+            for p in [a, b] {
+                for (m, _) in &p.terms {
+                    syms.extend(m.0.iter().map(|f| f.0));
+                }
+            }
+        }
+        syms.sort_unstable();
+        syms.dedup();
+        if syms.len() > 16 || syms.is_empty() {
+            return None;
+        }
+        let slot = |s: Sym| syms.binary_search(&s).expect("collected above");
+        // The largest exponent of each symbol in a polynomial.
+        let maxima = |p: &NPoly| {
+            let mut max = [0u32; 16];
+            for (m, _) in &p.terms {
+                for &(s, e) in m.0.iter() {
+                    let k = slot(s);
+                    max[k] = max[k].max(e);
+                }
+            }
+            max
+        };
+        for (a, b, _) in pairs {
+            let (ma, mb) = (maxima(a), maxima(b));
+            if ma.iter().zip(&mb).any(|(x, y)| x + y > 255) {
+                return None;
+            }
+        }
+        let pack = |m: &Monomial| m.0.iter().fold(0u128, |k, &(s, e)| k | u128::from(e) << (8 * slot(s)));
+        let n: usize = pairs.iter().map(|(a, b, _)| a.len().saturating_mul(b.len())).sum();
+        let mut acc: FxHashMap<u128, Q> =
+            FxHashMap::with_capacity_and_hasher(n.min(1 << 16), Default::default());
+        for &(a, b, minus) in pairs {
+            let kb: Vec<u128> = b.terms.iter().map(|(m, _)| pack(m)).collect();
+            for (ma, ca) in &a.terms {
+                let ka = pack(ma);
+                for ((_, cb), kb) in b.terms.iter().zip(&kb) {
+                    let c = if minus { ca.mul(cb).neg() } else { ca.mul(cb) };
+                    match acc.entry(ka + kb) {
+                        Entry::Occupied(mut e) => {
+                            let sum = e.get().add(&c);
+                            *e.get_mut() = sum;
+                        }
+                        Entry::Vacant(e) => {
+                            e.insert(c);
+                        }
+                    }
+                }
+            }
+        }
+        let unpack = |k: u128| {
+            Monomial(
+                (0..syms.len())
+                    .filter_map(|i| {
+                        let e = (k >> (8 * i)) as u32 & 0xff;
+                        (e > 0).then_some((syms[i], e))
+                    })
+                    .collect(),
+            )
+        };
+        let mut out: Vec<(Monomial, Q)> =
+            acc.into_iter().filter(|t| !t.1.is_zero()).map(|(k, c)| (unpack(k), c)).collect();
+        out.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        Some(NPoly::of_sorted(out))
     }
 
     /// `self^e` (`self^0` = 1, also for the zero polynomial).

@@ -124,7 +124,8 @@ impl Val {
 
     /// Σ numᵢ² over den²: the squared norm of any kind but a matrix.
     pub(crate) fn norm2(&self) -> Val {
-        let s = self.num.iter().fold(NPoly::zero(), |acc, p| acc.add(&p.mul(p)));
+        let pairs: Vec<_> = self.num.iter().map(|p| (p, p, false)).collect();
+        let s = NPoly::sum_of_products(&pairs);
         Val { kind: Kind::Scalar, num: vec![s], den: self.den.mul(&self.den) }
     }
 }
@@ -132,24 +133,30 @@ impl Val {
 /// `(a0, 𝐚)(b0, 𝐛) = (a0 b0 − 𝐚•𝐛, a0 𝐛 + b0 𝐚 + 𝐚 × 𝐛)`.
 pub(crate) fn hamilton(a: &Val, b: &Val) -> Val {
     let (x, y) = (&a.num, &b.num);
-    let m = |i: usize, j: usize| x[i].mul(&y[j]);
+    // (i, j, minus): the four products of each component.
+    let entry =
+        |t: [(usize, usize, bool); 4]| NPoly::sum_of_products(&t.map(|(i, j, minus)| (&x[i], &y[j], minus)));
     let num = vec![
-        m(0, 0).sub(&m(1, 1)).sub(&m(2, 2)).sub(&m(3, 3)),
-        m(0, 1).add(&m(1, 0)).add(&m(2, 3)).sub(&m(3, 2)),
-        m(0, 2).add(&m(2, 0)).add(&m(3, 1)).sub(&m(1, 3)),
-        m(0, 3).add(&m(3, 0)).add(&m(1, 2)).sub(&m(2, 1)),
+        entry([(0, 0, false), (1, 1, true), (2, 2, true), (3, 3, true)]),
+        entry([(0, 1, false), (1, 0, false), (2, 3, false), (3, 2, true)]),
+        entry([(0, 2, false), (2, 0, false), (3, 1, false), (1, 3, true)]),
+        entry([(0, 3, false), (3, 0, false), (1, 2, false), (2, 1, true)]),
     ];
     Val { kind: Kind::Quaternion, num, den: a.den.mul(&b.den) }
 }
 
 pub(crate) fn dot(a: &Val, b: &Val) -> Val {
-    let s = (0..3).fold(NPoly::zero(), |acc, i| acc.add(&a.num[i].mul(&b.num[i])));
+    let s = NPoly::sum_of_products(&[
+        (&a.num[0], &b.num[0], false),
+        (&a.num[1], &b.num[1], false),
+        (&a.num[2], &b.num[2], false),
+    ]);
     Val { kind: Kind::Scalar, num: vec![s], den: a.den.mul(&b.den) }
 }
 
 pub(crate) fn cross(a: &Val, b: &Val) -> Val {
     let (x, y) = (&a.num, &b.num);
-    let c = |i: usize, j: usize| x[i].mul(&y[j]).sub(&x[j].mul(&y[i]));
+    let c = |i: usize, j: usize| NPoly::sum_of_products(&[(&x[i], &y[j], false), (&x[j], &y[i], true)]);
     Val { kind: Kind::Vector, num: vec![c(1, 2), c(2, 0), c(0, 1)], den: a.den.mul(&b.den) }
 }
 
@@ -168,9 +175,8 @@ pub(crate) fn matmul(a: &Val, b: &Val) -> Option<Val> {
     let mut num = Vec::with_capacity(ar * bc);
     for r in 0..ar {
         for c in 0..bc {
-            num.push(
-                (0..ac).fold(NPoly::zero(), |acc, k| acc.add(&a.num[r * ac + k].mul(&b.num[k * bc + c]))),
-            );
+            let pairs: Vec<_> = (0..ac).map(|k| (&a.num[r * ac + k], &b.num[k * bc + c], false)).collect();
+            num.push(NPoly::sum_of_products(&pairs));
         }
     }
     Some(Val { kind, num, den: a.den.mul(&b.den) })
