@@ -89,7 +89,8 @@ fn the_size_limit_holds_for_pipes() {
     });
     let out = child.wait_with_output().expect("finishes");
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("max_file_bytes"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("longer than the limit `max_file_bytes` = 1000 bytes"), "{err}");
     assert!(writer.join().unwrap(), "versor read all 8 MB instead of stopping at the limit");
 }
 

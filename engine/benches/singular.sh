@@ -39,7 +39,7 @@ measure() {
 echo "versor verify (release, re-check included): $(measure "$versor" verify "$here/triple-composition.versor")"
 if command -v Singular >/dev/null; then
     Singular -q "$here/triple-composition.sing" | head -1
-    echo "Singular $(dpkg-query -W -f="${Version}" singular 2>/dev/null || true) std + reduce: $(measure Singular -q "$here/triple-composition.sing")"
+    echo "Singular $(dpkg-query -W -f='${Version}' singular 2>/dev/null || true) std + reduce: $(measure Singular -q "$here/triple-composition.sing")"
     echo "Singular starting and quitting:        $(measure Singular -q -c 'quit;')"
 else
     echo "Singular is not installed and could not be installed here: skipped" >&2

@@ -18,6 +18,7 @@ use std::rc::Rc;
 use crate::algebra::{Budget, GroebnerBasis, Monomial, Poly, Rational, Var, cofactor, sos};
 use crate::check::Verdict;
 use crate::diag::Diagnostic;
+use crate::limits::Limits;
 use crate::recheck::npoly::{Monomial as NMonomial, Q, Sym};
 use crate::recheck::{self, Certificate, Claimed, Fact, IdealCertificate, NPoly, Oracle};
 use crate::replay::Replay;
@@ -92,9 +93,24 @@ impl Oracle for EngineOracle {
         let vars = Vars::of(&all)?;
         let gens: Vec<Poly> = generators.iter().map(|g| vars.to_poly(g)).collect::<Option<_>>()?;
         let t = vars.to_poly(target)?;
-        let mut budget = Budget::new(self.max_steps);
+        let mut budget = Budget::new(self.max_steps.min(crate::work::left()));
+        let start = budget.steps_left;
+        let result = self.prove_within(&vars, gens, &t, &mut budget);
+        crate::work::spend(start - budget.steps_left);
+        result
+    }
+}
+
+impl EngineOracle {
+    fn prove_within(
+        &self,
+        vars: &Vars,
+        gens: Vec<Poly>,
+        t: &Poly,
+        budget: &mut Budget,
+    ) -> Option<IdealCertificate> {
         let back = |c: Vec<Poly>| c.iter().map(|p| vars.to_npoly(p)).collect::<Vec<_>>();
-        if let Some(c) = cofactor::express(&gens, &t, &mut budget).ok()? {
+        if let Some(c) = cofactor::express(&gens, t, budget).ok()? {
             return Some(IdealCertificate { facts: Vec::new(), cofactors: back(c) });
         }
         // The real argument: a basis polynomial that is a sum of squares forces each square to
@@ -103,7 +119,7 @@ impl Oracle for EngineOracle {
         let mut basis = gens;
         let mut facts = Vec::new();
         for _ in 0..4 {
-            let gb = GroebnerBasis::new(&basis, &mut budget).ok()?;
+            let gb = GroebnerBasis::new(&basis, budget).ok()?;
             let mut progressed = false;
             for p in gb.polys() {
                 for cand in [p.clone(), p.neg()] {
@@ -111,7 +127,7 @@ impl Oracle for EngineOracle {
                     if !sq.constant.is_zero() || sq.squares.iter().all(|s| gb.contains(s)) {
                         break;
                     }
-                    let cof = cofactor::express(&basis, &cand, &mut budget).ok()??;
+                    let cof = cofactor::express(&basis, &cand, budget).ok()??;
                     facts.push(Fact::Combination { poly: vars.to_npoly(&cand), cofactors: back(cof) });
                     let of = basis.len();
                     basis.push(cand);
@@ -125,7 +141,7 @@ impl Oracle for EngineOracle {
                     break;
                 }
             }
-            if let Some(c) = cofactor::express(&basis, &t, &mut budget).ok()? {
+            if let Some(c) = cofactor::express(&basis, t, budget).ok()? {
                 return Some(IdealCertificate { facts, cofactors: back(c) });
             }
             if !progressed {
@@ -140,12 +156,24 @@ impl Oracle for EngineOracle {
 /// Gröbner step budget (hostile input must not buy unbounded work through the fallback).
 struct Oracles {
     engine: EngineOracle,
-    fallback: recheck::oracle::Groebner,
+    /// The bound of the checker's own oracle (`max_groebner_steps`).
+    fallback_steps: usize,
 }
 
 impl Oracle for Oracles {
     fn prove(&mut self, generators: &[NPoly], target: &NPoly) -> Option<IdealCertificate> {
-        self.engine.prove(generators, target).or_else(|| self.fallback.prove(generators, target))
+        if let Some(c) = self.engine.prove(generators, target) {
+            return Some(c);
+        }
+        // The fallback too stays within what is left of the re-check's allowance, and is
+        // charged its whole bound (it does not report what it used).
+        let left = usize::try_from(crate::work::left()).unwrap_or(usize::MAX);
+        let steps = self.fallback_steps.min(left);
+        if steps == 0 {
+            return None;
+        }
+        crate::work::spend(steps as u64);
+        recheck::oracle::Groebner { max_steps: steps }.prove(generators, target)
     }
 }
 
@@ -187,9 +215,13 @@ pub fn certify(r: &mut Replay) {
     let steps = r.limits().max_groebner_steps;
     let mut oracle = Oracles {
         engine: EngineOracle { max_steps: steps },
-        fallback: recheck::oracle::Groebner { max_steps: usize::try_from(steps).unwrap_or(usize::MAX) },
+        fallback_steps: usize::try_from(steps).unwrap_or(usize::MAX),
     };
     let mut refused: Vec<Diagnostic> = Vec::new();
+    // The re-check has an allowance of its own, as large as the replay's: it expands every
+    // claim again, and a file of many costly claims must not buy unbounded work through it.
+    let allowance = r.limits().max_file_work;
+    let _work = crate::work::FileScope::new(allowance);
     for i in 0..r.items.len() {
         for k in 0..r.items[i].links.len() {
             let link = &r.items[i].links[k];
@@ -207,11 +239,29 @@ pub fn certify(r: &mut Replay) {
                     new_verdicts.push(v);
                     continue;
                 };
+                if crate::work::exhausted() {
+                    certs.push(None);
+                    new_verdicts.push(Verdict::Undecided(Limits::exceeded_message(
+                        "max_file_work",
+                        "the independent re-check of the whole file",
+                        allowance,
+                    )));
+                    continue;
+                }
                 let picks = link.picks.get(n).cloned().unwrap_or_default();
                 match ctx.check_link(i, link.window, &picks, &c, &mut oracle) {
                     Ok(cert) => {
                         certs.push(Some(cert));
                         new_verdicts.push(v);
+                    }
+                    // Out of allowance part-way: not a disagreement, a limit.
+                    Err(_) if crate::work::exhausted() => {
+                        certs.push(None);
+                        new_verdicts.push(Verdict::Undecided(Limits::exceeded_message(
+                            "max_file_work",
+                            "the independent re-check of the whole file",
+                            allowance,
+                        )));
                     }
                     Err(why) => {
                         let span = link.lhs_span.to(link.rhs_span);
@@ -259,4 +309,33 @@ fn refuse_all(r: &mut Replay, why: &str) {
         }
     }
     r.diagnostics.extend(refused);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::replay::replay_unchecked;
+
+    /// The re-check is metered: with an allowance that covers the first claims only, the later
+    /// ones are undecided (naming `max_file_work`), never left as the engine's verdict unchecked.
+    #[test]
+    fn the_recheck_of_a_file_has_a_work_allowance() {
+        let claims: String = (1..=20)
+            .map(|i| format!("(P.{i}) (x + y + {i})^8 = (x + y + {i})^4 (x + y + {i})^4\n"))
+            .collect();
+        let src = format!("symbols x y\n{claims}");
+        let mut r = replay_unchecked("t.versor", &src, &Limits::default(), None);
+        assert!((1..=20).all(|i| r.item(&format!("P.{i}")).unwrap().links[0].verdict.holds()));
+        r.limits.max_file_work = 2_000;
+        certify(&mut r);
+        let first = &r.item("P.1").unwrap().links[0];
+        assert!(first.verdict.holds() && first.certificates[0].is_some());
+        let last = &r.item("P.20").unwrap().links[0];
+        assert!(
+            matches!(&last.verdict, Verdict::Undecided(why) if why.contains("`max_file_work`")),
+            "{:?}",
+            last.verdict
+        );
+        assert!(last.certificates[0].is_none());
+    }
 }

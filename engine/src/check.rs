@@ -7,7 +7,6 @@
 //! Otherwise the engine looks for a rational point where the hypotheses hold and the sides differ,
 //! re-checked exactly: found, the claim *fails*; not found, it is *undecided*.
 
-use std::cell::Cell;
 use std::collections::HashMap;
 use std::rc::Rc;
 
@@ -156,9 +155,6 @@ pub struct Checker {
     bases: HashMap<Key, Cached<GroebnerBasis>>,
     real: HashMap<Key, Cached<RealBasis>>,
     max_steps: u64,
-    /// What is left of the file's allowance (`max_file_groebner_steps`): every computation
-    /// charges what it used, so a file of many claims cannot take unbounded time in total.
-    file_steps_left: Cell<u64>,
     max_subset_search: usize,
     max_hypotheses: usize,
     nvars: usize,
@@ -181,7 +177,6 @@ impl Checker {
             bases: HashMap::new(),
             real: HashMap::new(),
             max_steps: max_groebner_steps,
-            file_steps_left: Cell::new(u64::MAX),
             max_subset_search: 10,
             max_hypotheses,
             nvars,
@@ -189,20 +184,15 @@ impl Checker {
         }
     }
 
-    /// Bounds the work of all computations from now on together (`max_file_groebner_steps`).
-    pub fn set_file_budget(&mut self, steps: u64) {
-        self.file_steps_left.set(steps);
-    }
-
-    /// A budget for one computation: `max_groebner_steps`, or what is left of the file's.
+    /// A budget for one computation: `max_groebner_steps`, or what is left of the file's
+    /// allowance ([`crate::work`], `max_file_work`), which every computation charges.
     fn budget(&self) -> Budget {
-        Budget::new(self.max_steps.min(self.file_steps_left.get()))
+        Budget::new(self.max_steps.min(crate::work::left()))
     }
 
     /// Charges the file for the work `budget` (from [`Checker::budget`]) recorded.
     fn spend(&self, start: u64, budget: &Budget) {
-        let used = start - budget.steps_left;
-        self.file_steps_left.set(self.file_steps_left.get().saturating_sub(used));
+        crate::work::spend(start - budget.steps_left);
     }
 
     /// Runs `f` with a fresh budget and charges the file for it.
@@ -217,12 +207,8 @@ impl Checker {
     /// The message for a computation that ran out: the file's allowance when that is what is
     /// exhausted, else the computation's.
     pub fn budget_message(&self, e: &BudgetExceeded) -> String {
-        if self.file_steps_left.get() == 0 {
-            crate::limits::Limits::exceeded_message(
-                "max_file_groebner_steps",
-                "the Gröbner work of the whole file",
-                e.steps,
-            )
+        if crate::work::exhausted() {
+            crate::limits::Limits::exceeded_message("max_file_work", "the work of the whole file", e.steps)
         } else {
             crate::limits::Limits::exceeded_message(
                 "max_groebner_steps",
@@ -539,7 +525,8 @@ impl Checker {
     /// bases: one hypothesis alone is tried first; then every hypothesis whose removal from
     /// `all` breaks the claim is necessary, and when those necessary ones suffice they are the
     /// answer (a claim needing all of n hypotheses costs n + 1 tests, not 2ⁿ − 1); otherwise only
-    /// supersets of them are searched. Every answer is a set that was tested and works.
+    /// supersets of them are searched. Every answer is a set that was tested and works; `all`
+    /// must be one.
     fn smallest_subset(&mut self, all: u64, real: bool, residuals: &[Poly]) -> Result<u64, BudgetExceeded> {
         let n = self.hypotheses.len();
         // A subset whose real closure works but whose plain basis would too is found plain first.
@@ -573,7 +560,8 @@ impl Checker {
                 necessary |= b;
             }
         }
-        if necessary != 0 && works(self, necessary)? {
+        // `all` works (the caller has tested it), so it need not be reduced again.
+        if necessary == all || necessary != 0 && works(self, necessary)? {
             return Ok(necessary);
         }
         let mut masks: Vec<u64> = (1..=all)

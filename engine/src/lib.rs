@@ -27,6 +27,7 @@ pub mod report;
 pub mod sample;
 pub mod typed;
 pub mod value;
+pub mod work;
 
 pub use replay::{Replay, replay};
 
@@ -60,7 +61,12 @@ pub fn read_source(path: &std::path::Path, limits: &Limits) -> Result<String, St
     let cap = (limits.max_file_bytes as u64).saturating_add(1);
     file.take(cap).read_to_end(&mut bytes).map_err(|e| format!("cannot read `{shown}`: {e}"))?;
     if bytes.len() > limits.max_file_bytes {
-        return Err(too_big("more than that".to_string()));
+        // A stream is read only to one byte past the limit: its length is not known.
+        return Err(format!(
+            "`{shown}` is longer than the limit `max_file_bytes` = {} bytes (reading stopped there); {}",
+            limits.max_file_bytes,
+            Limits::how_to_raise("max_file_bytes")
+        ));
     }
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();

@@ -22,8 +22,9 @@ pub struct Limits {
     /// Work units one Gröbner-basis computation or reduction may take: a unit per term it
     /// produces and per 64 bits of that term's coefficients, so the count tracks time.
     pub max_groebner_steps: u64,
-    /// The same work units for all the computations of one file together.
-    pub max_file_groebner_steps: u64,
+    /// The same work units for all the computations of one file together: Gröbner bases,
+    /// reductions and the products that expand its expressions (a unit per term formed).
+    pub max_file_work: u64,
     /// Hypotheses in force for one claim (subsets are searched to name the smallest set needed).
     pub max_hypotheses: usize,
     /// Readings of one claim with unbracketed `×` chains (each chain of n operands has
@@ -50,7 +51,7 @@ impl Default for Limits {
             max_degree: 128,
             max_terms: 200_000,
             max_groebner_steps: 2_000_000,
-            max_file_groebner_steps: 20_000_000,
+            max_file_work: 20_000_000,
             max_hypotheses: 16,
             max_readings: 64,
             max_kernel_ops: 4_096,
@@ -70,7 +71,7 @@ impl Limits {
         ("max_degree", "total degree of any polynomial built"),
         ("max_terms", "terms of any polynomial built"),
         ("max_groebner_steps", "work units of one Gröbner-basis computation or reduction"),
-        ("max_file_groebner_steps", "work units of all Gröbner computations of one file"),
+        ("max_file_work", "work units of one whole file: Gröbner computations, reductions, products"),
         ("max_hypotheses", "hypotheses in force for one claim"),
         ("max_readings", "readings of a claim with unbracketed × chains"),
         ("max_kernel_ops", "operations of one generated kernel"),
@@ -103,7 +104,7 @@ impl Limits {
             }
             "max_terms" => self.max_terms = usize::try_from(value).map_err(|_| too_big())?,
             "max_groebner_steps" => self.max_groebner_steps = value,
-            "max_file_groebner_steps" => self.max_file_groebner_steps = value,
+            "max_file_work" => self.max_file_work = value,
             "max_hypotheses" => {
                 if value > 30 {
                     return Err(format!("limit `max_hypotheses` is at most 30, not {value}"));

@@ -274,7 +274,9 @@ pub fn replay_unchecked(file_name: &str, source: &str, limits: &Limits, focus: O
         checking: true,
         skeletons: HashMap::new(),
     };
-    r.checker.set_file_budget(limits.max_file_groebner_steps);
+    // Every computation of this replay charges the file's allowance; the re-check after it
+    // has bounds of its own.
+    let _work = crate::work::FileScope::new(limits.max_file_work);
     if source.len() > limits.max_file_bytes {
         r.diags.push(
             Diagnostic::error(

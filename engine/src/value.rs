@@ -387,8 +387,9 @@ pub fn mul(a: &Poly, b: &Poly, bd: Bounds) -> R<Poly> {
 }
 
 fn check_terms(p: &Poly, bd: Bounds) -> R<()> {
-    if p.len() > bd.max_terms {
-        return Err(LimitExceeded::Terms { limit: bd.max_terms, needed: p.len() });
+    let needed = p.len().saturating_mul(p.term_weight());
+    if needed > bd.max_terms {
+        return Err(LimitExceeded::Terms { limit: bd.max_terms, needed });
     }
     Ok(())
 }

@@ -166,22 +166,57 @@ fn hard_algebra_is_decided_or_refused_by_the_work_budget() {
     assert_eq!(r.item("C.1").unwrap().links[0].verdict, Verdict::HoldsUnder(vec!["H.1".into()]));
 }
 
-/// The file's allowance bounds all claims together: with room for a few, the later copies of
-/// the same claim are undecided and name `max_file_groebner_steps`.
+/// Memory follows `max_terms`, not the number of declared symbols: exponent vectors are dense,
+/// so a product in the last of 32,768 symbols counts each term as many, and is refused where
+/// the same product in the first symbols is not.
+#[test]
+fn memory_is_bounded_by_max_terms_whatever_the_number_of_symbols() {
+    let n = 32_768;
+    let names: Vec<String> = (0..n).map(|i| format!("s{i}")).collect();
+    let sum = |from: usize| format!("({})", names[from..from + 20].join(" + "));
+    let claim = |from: usize| format!("(C.1) {a} {a} {a} = {a} {a} {a}\n", a = sum(from));
+    let mut limits = Limits::default();
+    limits.set("max_symbols", n as u64).unwrap();
+    let head = format!("symbols {}\n", names.join(" "));
+    let first = replay("t.versor", &format!("{head}{}", claim(0)), &limits);
+    assert!(first.verified(), "{:?}", first.diagnostics);
+    let last = replay("t.versor", &format!("{head}{}", claim(n - 20)), &limits);
+    assert!(!last.verified());
+    let msg = last.diagnostics.iter().map(|d| d.message.clone()).collect::<Vec<_>>().join("\n");
+    assert!(msg.contains("`max_terms`") && msg.contains("past the 63rd"), "{msg}");
+}
+
+/// The file's allowance bounds all claims together, the Gröbner work and the products that
+/// expand them: with room for a few, the later copies of the same claim are undecided or refused,
+/// naming `max_file_work`, and never hold.
 #[test]
 fn the_work_of_a_whole_file_is_bounded() {
     let head = "symbols x y z\n(H.1) assume x² + y² + z² = 1\n(H.2) assume x y z = 1/8\n";
     let claims: String = (1..=30).map(|i| format!("(C.{i}) (x² + y² + z²)³ x y z = 1/8\n")).collect();
     let src = format!("{head}{claims}");
     let r = replay("t.versor", &src, &Limits::default());
-    assert!(r.item("C.1").unwrap().links[0].verdict.holds());
-    let limits = Limits { max_file_groebner_steps: 3_000, ..Limits::default() };
-    let r = replay("t.versor", &src, &limits);
-    let last = &r.item("C.30").unwrap().links[0].verdict;
-    assert!(
-        matches!(last, Verdict::Undecided(why) if why.contains("`max_file_groebner_steps`") && why.contains("--limit")),
-        "{last:?}"
-    );
+    assert!((1..=30).all(|i| r.item(&format!("C.{i}")).unwrap().links[0].verdict.holds()));
+    // Products alone: identities with no hypothesis, whose expansion is the work (each one
+    // different: equal subexpressions are built once).
+    let heavy: String = (1..=30)
+        .map(|i| format!("(P.{i}) (x + y + z + {i})^12 = (x + y + z + {i})^6 (x + y + z + {i})^6\n"))
+        .collect();
+    for (src, allowance) in [(src, 3_000), (format!("symbols x y z\n{heavy}"), 100_000)] {
+        let limits = Limits { max_file_work: allowance, ..Limits::default() };
+        let r = replay("t.versor", &src, &limits);
+        assert!(!r.verified());
+        let last = r.items.last().unwrap();
+        let named = |s: &str| s.contains("`max_file_work`") && s.contains("--limit");
+        match last.links.first().map(|l| &l.verdict) {
+            Some(Verdict::Undecided(why)) => assert!(named(why), "{why}"),
+            Some(v) => panic!("the last claim was decided past the allowance: {v:?}"),
+            None => assert!(
+                r.diagnostics.iter().any(|d| named(&format!("{} {:?}", d.message, d.notes))),
+                "{:?}",
+                r.diagnostics
+            ),
+        }
+    }
 }
 
 #[test]

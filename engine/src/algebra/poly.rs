@@ -47,6 +47,11 @@ pub enum LimitExceeded {
         /// The number of term products the expansion would form.
         needed: usize,
     },
+    /// The file's work allowance ([`crate::work`]) does not cover the product.
+    FileWork {
+        /// The allowance of the file.
+        limit: u64,
+    },
 }
 
 impl LimitExceeded {
@@ -56,6 +61,7 @@ impl LimitExceeded {
             LimitExceeded::Degree { .. } => "max_degree",
             LimitExceeded::Bits { .. } => "max_constant_bits",
             LimitExceeded::Terms { .. } => "max_terms",
+            LimitExceeded::FileWork { .. } => "max_file_work",
         }
     }
 }
@@ -74,7 +80,11 @@ impl fmt::Display for LimitExceeded {
             ),
             LimitExceeded::Terms { limit, needed } => write!(
                 f,
-                "this product would have up to {needed} terms, more than the limit `max_terms` = {limit}"
+                "this product would have up to {needed} terms, more than the limit `max_terms` = {limit} (a term in symbols past the 63rd counts as more than one)"
+            ),
+            LimitExceeded::FileWork { limit } => write!(
+                f,
+                "this product is past the work allowance of the whole file, {limit} units (limit `max_file_work`)"
             ),
         }
     }
@@ -794,11 +804,27 @@ impl Poly {
         if needed > limit {
             return Err(LimitExceeded::Degree { limit, needed });
         }
-        let needed = self.len().saturating_mul(other.len());
+        let needed = self
+            .len()
+            .saturating_mul(other.len())
+            .saturating_mul(self.term_weight().max(other.term_weight()));
         if needed > max_terms {
             return Err(LimitExceeded::Terms { limit: max_terms, needed });
         }
+        if !crate::work::charge(needed as u64) {
+            return Err(LimitExceeded::FileWork { limit: crate::work::allowance().unwrap_or(0) });
+        }
         Ok(self.mul(other))
+    }
+
+    /// How many terms one term of this polynomial (or of a product with it) counts as against
+    /// `max_terms`: 1 while its exponent vectors are shorter than 64 bytes (inline up to the
+    /// 24th variable, then on the heap), and one more per further 64 bytes. So the memory a
+    /// product may take is bounded by `max_terms` (within a factor of about 2) whatever the
+    /// number of declared symbols.
+    pub fn term_weight(&self) -> usize {
+        let width = self.terms.iter().map(|(m, _)| m.exps().len()).max().unwrap_or(0);
+        if width <= super::monomial::INLINE { 1 } else { 1 + width / 64 }
     }
 
     /// self^e under the same limits as [`Poly::checked_mul`]: the degree `deg·e` is checked

@@ -54,7 +54,9 @@ fn combination(basis: &[NPoly], cofactors: &[NPoly], what: &str) -> Result<NPoly
             basis.len()
         ));
     }
-    Ok(basis.iter().zip(cofactors).fold(NPoly::zero(), |acc, (b, c)| acc.add(&b.mul(c))))
+    let pairs: Vec<(&NPoly, &NPoly, bool)> =
+        basis.iter().zip(cofactors).map(|(b, c)| (b, c, false)).collect();
+    Ok(NPoly::sum_of_products(&pairs))
 }
 
 /// Checks `cert` exactly: every fact, then `target = Σ cofactors[i]·basis[i]`.

@@ -333,10 +333,13 @@ impl NPoly {
     /// table: a matrix entry or a dot product forms its distinct monomials once, instead of one
     /// sorted polynomial per product and per partial sum.
     pub fn sum_of_products(pairs: &[(&NPoly, &NPoly, bool)]) -> NPoly {
+        let n: usize = pairs.iter().map(|(a, b, _)| a.len().saturating_mul(b.len())).sum();
+        // Metered against the re-check's allowance (certify stops between verdicts once it is
+        // used up; one product is already bounded by the engine's `max_terms`).
+        crate::work::spend(n as u64);
         if let Some(p) = NPoly::sum_of_products_packed(pairs) {
             return p;
         }
-        let n: usize = pairs.iter().map(|(a, b, _)| a.len().saturating_mul(b.len())).sum();
         let mut acc: FxHashMap<Monomial, Q> =
             FxHashMap::with_capacity_and_hasher(n.min(1 << 16), Default::default());
         for &(a, b, minus) in pairs {
