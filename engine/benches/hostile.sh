@@ -13,7 +13,7 @@ versor="$PWD/target/release/versor"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 
-python3 - "$dir" <<'PY'
+python3 - "$dir" "$PWD/engine/benches/triple-composition.versor" <<'PY'
 import sys, os
 d = sys.argv[1]
 def w(name, text):
@@ -43,8 +43,9 @@ for n in (16, 17):
     syms = " ".join(f"a{i} b{i}" for i in range(n))
     prod = "".join(f"(a{i} + b{i})" for i in range(n))
     w(f"h-product-{n}.versor", f"symbols h {syms}\n(H.1) assume h = 0\n(C.1) h {prod} = 0\n")
-claims = "".join(f"(C.{i}) (x² + y² + z²)³ x y z = 1/8\n" for i in range(1, 301))
-w("300-claims.versor", "symbols x y z\n(H.1) assume x² + y² + z² = 1\n(H.2) assume x y z = 1/8\n" + claims)
+# 300 copies of the triple composition's claim (0.2 s each).
+triple = open(sys.argv[2]).read()
+w("300-claims.versor", triple + "".join(f"(T.{i}) Ud Udᵀ = I\n" for i in range(2, 302)))
 many = [f"s{i}" for i in range(32768)]
 last = "(" + " + ".join(many[-400:]) + ")"
 w("32768-symbols.versor", f"symbols {' '.join(many)}\n(C.1) {last} {last} = {last}²\n")

@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 use crate::algebra::surd::{Field, Number, Real};
-use crate::algebra::{Budget, BudgetExceeded, GroebnerBasis, Poly, PolyStyle, Var, sos};
+use crate::algebra::{Budget, BudgetExceeded, GroebnerBasis, Poly, Var, sos};
 use crate::diag::Span;
 use crate::sample;
 use crate::value::Value;
@@ -703,21 +703,12 @@ impl Checker {
     }
 }
 
-/// Renders a polynomial with the variables' names, in the given style.
-pub fn show(p: &Poly, style: PolyStyle, names: &[String]) -> String {
-    let name = |v: Var| -> String {
-        let n = names.get(v.0 as usize).cloned().unwrap_or_else(|| format!("v{}", v.0));
-        match style {
-            PolyStyle::Latex => crate::report::latex_name(&n),
-            _ => n,
-        }
-    };
-    p.display(style, &name).to_string()
-}
+pub use crate::names::show;
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algebra::PolyStyle;
     use crate::algebra::Rational;
     use crate::value::Shape;
 

@@ -21,6 +21,7 @@ pub use limits::Limits;
 pub mod certify;
 pub mod check;
 pub mod lower;
+pub mod names;
 pub mod recheck;
 pub mod replay;
 pub mod report;

@@ -1420,7 +1420,4 @@ fn broken_definitions(source: &str, diags: &[Diagnostic]) -> Vec<String> {
     out
 }
 
-/// A rational point shown as `q0 = 1/3, q1 = 2/3, …`.
-pub fn show_point(point: &[(Var, crate::algebra::surd::Number)], vars: &[String]) -> String {
-    point.iter().map(|(v, x)| format!("{} = {}", vars[v.0 as usize], x)).collect::<Vec<_>>().join(", ")
-}
+pub use crate::names::show_point;

@@ -24,6 +24,8 @@ pub mod val;
 
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
+
+use rustc_hash::FxHashMap;
 use std::rc::Rc;
 
 use num_rational::BigRational;
@@ -97,10 +99,10 @@ pub struct Context<'f> {
     /// The label of each statement of the file (an erratum's own, else its reading's).
     labels: Vec<Option<String>>,
     symbols: HashSet<String>,
-    defs: HashMap<String, Result<Site, String>>,
-    memo: RefCell<HashMap<usize, Result<Rc<Evaluated>, String>>>,
+    defs: FxHashMap<String, Result<Site, String>>,
+    memo: RefCell<FxHashMap<usize, Result<Rc<Evaluated>, String>>>,
     busy: RefCell<Vec<usize>>,
-    hyps: RefCell<HashMap<usize, Result<Rc<Hypothesis>, String>>>,
+    hyps: RefCell<FxHashMap<usize, Result<Rc<Hypothesis>, String>>>,
 }
 
 fn pattern_sites(p: &ast::Pattern, path: &mut Vec<usize>, out: &mut Vec<(String, Vec<usize>)>) {
@@ -171,7 +173,7 @@ impl<'f> Context<'f> {
             .map(|(s, r)| s.label.as_ref().or(r.label.as_ref()).map(|l| l.text.clone()))
             .collect();
         let mut symbols = HashSet::new();
-        let mut defs: HashMap<String, Result<Site, String>> = HashMap::new();
+        let mut defs: FxHashMap<String, Result<Site, String>> = FxHashMap::default();
         for (i, s) in stmts.iter().enumerate() {
             let mut names = Vec::new();
             match &s.kind {

@@ -31,7 +31,7 @@ pub struct Sym(u32);
 
 #[derive(Default)]
 struct Table {
-    ids: HashMap<Rc<str>, u32>,
+    ids: FxHashMap<Rc<str>, u32>,
     names: Vec<Rc<str>>,
 }
 
@@ -59,9 +59,12 @@ impl Sym {
     }
 }
 
-/// Factors stored inline: the re-check's products reach degree 12 in a dozen symbols (three
-/// composed quaternions), and a monomial that spills to the heap costs an allocation per term.
-const INLINE_FACTORS: usize = 8;
+/// Factors stored inline: most monomials of a derivation have at most four symbols (eight cost
+/// the annex's re-check 4% more instructions in moves than the heap costs the rare longer ones).
+const INLINE_FACTORS: usize = 4;
+
+/// Up to this many term products, a sum of products is sorted rather than tabled.
+const SMALL_PRODUCT: usize = 256;
 
 /// A monomial: `(symbol, exponent)` pairs sorted by symbol, every exponent ≥ 1 (empty is 1).
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
@@ -337,6 +340,18 @@ impl NPoly {
         // Metered against the re-check's allowance (certify stops between verdicts once it is
         // used up; one product is already bounded by the engine's `max_terms`).
         crate::work::spend(n as u64);
+        if n <= SMALL_PRODUCT {
+            // Small products (most of a derivation's): sorting the products beats a table.
+            let mut out = Vec::with_capacity(n);
+            for &(a, b, minus) in pairs {
+                for (ma, ca) in &a.terms {
+                    for (mb, cb) in &b.terms {
+                        out.push((ma.mul(mb), if minus { ca.mul(cb).neg() } else { ca.mul(cb) }));
+                    }
+                }
+            }
+            return NPoly::from_terms(out);
+        }
         if let Some(p) = NPoly::sum_of_products_packed(pairs) {
             return p;
         }

@@ -12,6 +12,7 @@ pub mod text;
 
 use crate::algebra::PolyStyle;
 use crate::check::{Verdict, show};
+pub use crate::names::latex_name;
 use crate::replay::Replay;
 
 /// A name in Unicode as printed: `q0` → `q₀`, `x'1` → `x′₁`.
@@ -23,55 +24,6 @@ pub fn unicode_name(name: &str) -> String {
             c => c,
         })
         .collect()
-}
-
-/// A name in LaTeX: `q0` → `q_{0}`, `x'1` → `x'_{1}`, `𝐪` → `\mathbf{q}`, `θ` → `\theta`.
-pub fn latex_name(name: &str) -> String {
-    let letters: String = name.chars().take_while(|c| c.is_alphabetic() || *c == '_').collect();
-    let rest = &name[letters.len()..];
-    let primes: String = rest.chars().take_while(|&c| c == '\'').collect();
-    let digits = &rest[primes.len()..];
-    let mut base = String::new();
-    let mut bold = String::new();
-    for c in letters.chars() {
-        let cp = c as u32;
-        if (0x1D41A..=0x1D433).contains(&cp) {
-            bold.push(char::from_u32(cp - 0x1D41A + 'a' as u32).unwrap_or(c));
-        } else if (0x1D400..=0x1D419).contains(&cp) {
-            bold.push(char::from_u32(cp - 0x1D400 + 'A' as u32).unwrap_or(c));
-        } else {
-            base.push_str(&greek(c));
-        }
-    }
-    let mut out = String::new();
-    if !bold.is_empty() {
-        out.push_str(&format!("\\mathbf{{{bold}}}"));
-    }
-    out.push_str(&base);
-    if base.chars().count() > 1 && !base.starts_with('\\') {
-        out = format!("\\mathrm{{{out}}}");
-    }
-    out.push_str(&primes);
-    if !digits.is_empty() {
-        out.push_str(&format!("_{{{digits}}}"));
-    }
-    out
-}
-
-fn greek(c: char) -> String {
-    const G: &[(char, &str)] = &[
-        ('α', "\\alpha"),
-        ('β', "\\beta"),
-        ('γ', "\\gamma"),
-        ('δ', "\\delta"),
-        ('θ', "\\theta"),
-        ('φ', "\\phi"),
-        ('ϕ', "\\phi"),
-        ('ψ', "\\psi"),
-        ('ω', "\\omega"),
-        ('λ', "\\lambda"),
-    ];
-    G.iter().find(|(g, _)| *g == c).map_or_else(|| c.to_string(), |(_, s)| format!("{s} "))
 }
 
 /// "holds", "holds under (A.4), (A.7)", "FAILS", "undecided".
