@@ -49,8 +49,11 @@ pub struct Kernel {
     pub derivation: String,
     /// Hypotheses the kernel's form relies on (labels).
     pub hypotheses: Vec<String>,
-    /// Per entry of the claim's value, a proven bound on the absolute rounding error in units of
-    /// u over inputs in [−1, 1] (`codegen::bound`); `None` when the program divides or pivots.
+    /// Per entry of the result, a proven bound on the absolute rounding error in units of u
+    /// (`codegen::bound`) over the form's domain, as the doc comment states it: inputs in
+    /// [−1, 1] for programs that do not divide; every nonzero quaternion for `normalised`; every
+    /// matrix with entries in [−1, 1], given the branch taken, for the pivoting forms. `None`
+    /// when no lower bound on a divisor is known (a claim that itself divides).
     pub error_bounds: Option<Vec<f64>>,
 }
 
@@ -174,7 +177,8 @@ pub fn generate(
     let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
     let (slp, written) = program(&r, &claim, &plan, &named, &limits, &func.sig, &errs)?;
     let ops = slp.op_count();
-    let error_bounds = crate::codegen::bound::absolute_error_in_u(&slp);
+    let rounding = rounding_of(&slp, &named, &sig.inputs, &plan);
+    let error_bounds = rounding.bounds();
 
     let (locals, bind) = signature::bindings(&sig.inputs, &named);
     let body = emit::body(&slp, &locals, &scalar, &output);
@@ -187,7 +191,7 @@ pub fn generate(
         r: &r,
         output: &output,
         ops,
-        bounds: error_bounds.as_deref(),
+        rounding: &rounding,
         written,
     });
     let item = function_item(&func, &docs, source.track, quote!(#(#bind)* #body));
@@ -201,6 +205,39 @@ pub fn generate(
         hypotheses: plan.hypotheses,
         error_bounds,
     })
+}
+
+/// The proven rounding bound of a one-claim kernel's program over its form's domain.
+fn rounding_of(
+    slp: &Slp,
+    named: &[(Var, String)],
+    inputs: &[signature::Input],
+    plan: &form::Plan,
+) -> docs::Rounding {
+    use crate::codegen::bound;
+    if plan.computes == form::Computes::Divided {
+        let Some(q) = inputs.iter().find(|i| i.shape == crate::value::Shape::Quaternion) else {
+            return docs::Rounding::Unbounded("no quaternion parameter".to_string());
+        };
+        let idx: Vec<usize> = q.vars.iter().filter_map(|v| named.iter().position(|(w, _)| w == v)).collect();
+        let n2 = q.vars.iter().fold(crate::algebra::Poly::zero(), |acc, v| {
+            acc.add(&crate::algebra::Poly::var(*v).mul(&crate::algebra::Poly::var(*v)))
+        });
+        return match bound::normalised_error_in_u(slp, named, &idx, &n2) {
+            Ok(b) => docs::Rounding::Normalised {
+                q: q.ident.to_string(),
+                bound: b,
+                others: named.len() > idx.len(),
+            },
+            Err(why) => docs::Rounding::Unbounded(why),
+        };
+    }
+    match bound::absolute_error_in_u(slp) {
+        Some(b) => docs::Rounding::Box(b),
+        None => docs::Rounding::Unbounded(
+            "the program divides by a value that may vanish for inputs in [−1, 1], so its error there is unbounded near a zero divisor".to_string(),
+        ),
+    }
 }
 
 /// Where errors about the derivation file go: its literal, else the claim's.

@@ -160,6 +160,11 @@ impl Dd {
         let r = r.sub(o.mul(Dd::of(q2)));
         Dd::renormalise(q1, q2).add(Dd::of(r.hi / o.hi))
     }
+    fn sqrt(self) -> Dd {
+        let s = self.hi.sqrt();
+        let r = self.sub(Dd::of(s).mul(Dd::of(s)));
+        Dd::renormalise(s, r.hi / (2.0 * s))
+    }
     /// The error of `a` against `self`, in f64 (exact for `a` near `self`).
     fn error(self, a: f64) -> f64 {
         (a - self.hi) - self.lo
@@ -783,28 +788,33 @@ fn proven_bounds(name: &str) -> Vec<f64> {
 }
 
 /// Over random inputs in the box [−1, 1]⁴ and on the unit sphere, each entry's absolute error
-/// against the exact value of the kernel's polynomial is at most its proven bound times u.
+/// against the exact value of the kernel's polynomial is at most its proven bound times u. The
+/// normalised kernel's bound holds for every q ≠ 0, so it also gets quaternions of norm 0.1 to 10
+/// and tiny or huge ones (10⁻⁸, 10⁸: still no underflow or overflow).
 fn measured_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
     let u = T::EPS / 2.0;
     type MatrixKernel<T> = fn([T; 4]) -> [[T; 3]; 3];
-    let kernels: [(&str, MatrixKernel<T>, Form); 2] = [
+    let kernels: [(&str, MatrixKernel<T>, Form); 3] = [
         ("rotation_unit", kernels::rotation_unit, Form::Unit),
         ("rotation_homogeneous", kernels::rotation_homogeneous, Form::Homogeneous),
+        ("rotation_normalised", kernels::rotation_normalised, Form::Normalised),
     ];
     for (name, kernel, form) in kernels {
         let bound = proven_bounds(name);
         let mut rng = Rng::new(seed);
         let mut worst = 0.0f64;
+        let any_scale = matches!(form, Form::Normalised);
         for i in 0..N_RANDOM {
-            let q = if i % 2 == 0 {
-                cast::<T>(rng.unit_quat())
-            } else {
-                cast::<T>([
+            let q = match i % 4 {
+                0 => cast::<T>(rng.unit_quat()),
+                2 if any_scale => cast::<T>(rng.scaled_quat()),
+                3 if any_scale => cast::<T>(rng.unit_quat().map(|c| c * [1e-8, 1e8][i / 4 % 2])),
+                _ => cast::<T>([
                     rng.range(-1.0, 1.0),
                     rng.range(-1.0, 1.0),
                     rng.range(-1.0, 1.0),
                     rng.range(-1.0, 1.0),
-                ])
+                ]),
             };
             let got = to_f64(kernel(q));
             let want = exact(q.map(Into::into), form);
@@ -835,6 +845,88 @@ fn measured_errors_lie_within_the_proven_bounds_f64() {
 #[test]
 fn measured_errors_lie_within_the_proven_bounds_f32() {
     measured_errors_lie_within_the_proven_bounds::<f32>(0xb0_0e);
+}
+
+/// Branch k of Shepperd's method evaluated exactly (double-double) at the matrix `m` (rows): its
+/// right side times 1 / (2 √t_k), entry k as √t_k / 2; `None` when t_k ≤ 0.
+fn shepperd_branch(m: [[f64; 3]; 3], k: usize) -> Option<[Dd; 4]> {
+    let r = |i: usize, j: usize| Dd::of(m[i - 1][j - 1]);
+    let one = Dd::of(1.0);
+    let t = [
+        one.add(r(1, 1)).add(r(2, 2)).add(r(3, 3)),
+        one.add(r(1, 1)).sub(r(2, 2)).sub(r(3, 3)),
+        one.sub(r(1, 1)).add(r(2, 2)).sub(r(3, 3)),
+        one.sub(r(1, 1)).sub(r(2, 2)).add(r(3, 3)),
+    ];
+    let (a, b, c) = (r(3, 2).sub(r(2, 3)), r(1, 3).sub(r(3, 1)), r(2, 1).sub(r(1, 2)));
+    let (d, e, f) = (r(1, 2).add(r(2, 1)), r(1, 3).add(r(3, 1)), r(2, 3).add(r(3, 2)));
+    let rhs = [[t[0], a, b, c], [a, t[1], d, e], [b, d, t[2], f], [c, e, f, t[3]]][k];
+    if t[k].hi <= 0.0 {
+        return None;
+    }
+    let root = t[k].sqrt();
+    let half = Dd::of(0.5);
+    Some(std::array::from_fn(|j| if j == k { root.mul(half) } else { rhs[j].div(root.add(root)) }))
+}
+
+/// `quaternion_from_rotation` and `_select` against their proven bounds, on rotation matrices
+/// (of random unit quaternions, rounded to `T`) and on arbitrary matrices with entries in
+/// [−1, 1], where pivots can be small: the bound holds for the branch taken, against that branch
+/// evaluated exactly at the matrix as given. The branch taken is not observable, so the result
+/// must lie within the bound of some branch whose exact pivot is at least the proven lower bound
+/// (≥ 0.999999); the test fails if it lies within none.
+fn pivot_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
+    let u = T::EPS / 2.0;
+    type PivotKernel<T> = fn([[T; 3]; 3]) -> [T; 4];
+    let kernels: [(&str, PivotKernel<T>); 2] = [
+        ("quaternion_from_rotation", kernels::quaternion_from_rotation),
+        ("quaternion_from_rotation_select", kernels::quaternion_from_rotation_select),
+    ];
+    for (name, kernel) in kernels {
+        let bound = proven_bounds(name);
+        let mut rng = Rng::new(seed);
+        let mut worst = 0.0f64;
+        for i in 0..N_RANDOM {
+            let m: [[T; 3]; 3] = if i % 2 == 0 {
+                let [w, x, y, z] = rng.unit_quat();
+                let r = UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z)).to_rotation_matrix();
+                std::array::from_fn(|a| std::array::from_fn(|b| T::of(r[(a, b)])))
+            } else {
+                std::array::from_fn(|_| std::array::from_fn(|_| T::of(rng.range(-1.0, 1.0))))
+            };
+            let m64: [[f64; 3]; 3] = m.map(|row| row.map(Into::into));
+            let got: [f64; 4] = kernel(m).map(Into::into);
+            let best = (0..4)
+                .filter_map(|k| shepperd_branch(m64, k).filter(|_| pivot_at_least(m64, k, 0.999_999)))
+                .map(|want| (0..4).map(|j| want[j].error(got[j]).abs() / u / bound[j]).fold(0.0, f64::max))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                best <= 1.0,
+                "{} {name}: {m64:?} → {got:?} is {best}× the proven bound from every branch",
+                T::NAME
+            );
+            worst = worst.max(best);
+        }
+        eprintln!("{} {name}: the measured error reaches {:.0}% of the proven bound", T::NAME, 100.0 * worst);
+    }
+}
+
+/// Whether branch k's exact pivot t_k is at least `least` (double-double, with a margin far
+/// below the gap to the kernel's proven lower bound).
+fn pivot_at_least(m: [[f64; 3]; 3], k: usize, least: f64) -> bool {
+    let s = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]][k];
+    let t = Dd::of(1.0).add(Dd::of(s[0] * m[0][0])).add(Dd::of(s[1] * m[1][1])).add(Dd::of(s[2] * m[2][2]));
+    t.hi >= least - 1e-12
+}
+
+#[test]
+fn pivot_errors_lie_within_the_proven_bounds_f64() {
+    pivot_errors_lie_within_the_proven_bounds::<f64>(0xb0_0f);
+}
+
+#[test]
+fn pivot_errors_lie_within_the_proven_bounds_f32() {
+    pivot_errors_lie_within_the_proven_bounds::<f32>(0xb0_10);
 }
 
 /// The proven bounds of the vector-rotation kernels of `core/src/rotate.rs`.

@@ -18,6 +18,18 @@ pub fn outputs(slp: &Slp, inputs: &[(Var, String)], num: &[Poly], den: &Poly) ->
     if slp.outputs.len() != num.len() {
         return Err(slp.outputs.len().min(num.len()));
     }
+    let vals = values(slp, inputs);
+    for (k, o) in slp.outputs.iter().enumerate() {
+        let (n, d) = &vals[o.0 as usize];
+        if n.mul(den) != num[k].mul(d) {
+            return Err(k);
+        }
+    }
+    Ok(())
+}
+
+/// Every node's exact value as a fraction of polynomials in the inputs (not reduced).
+pub fn values(slp: &Slp, inputs: &[(Var, String)]) -> Vec<(Poly, Poly)> {
     let mut vals: Vec<(Poly, Poly)> = Vec::with_capacity(slp.nodes().len());
     for n in slp.nodes() {
         let get = |id: NodeId| vals[id.0 as usize].clone();
@@ -45,11 +57,5 @@ pub fn outputs(slp: &Slp, inputs: &[(Var, String)], num: &[Poly], den: &Poly) ->
         };
         vals.push(v);
     }
-    for (k, o) in slp.outputs.iter().enumerate() {
-        let (n, d) = &vals[o.0 as usize];
-        if n.mul(den) != num[k].mul(d) {
-            return Err(k);
-        }
-    }
-    Ok(())
+    vals
 }

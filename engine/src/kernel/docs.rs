@@ -58,8 +58,8 @@ pub(crate) struct DocFacts<'a> {
     pub r: &'a Replay,
     pub output: &'a Output,
     pub ops: OpCount,
-    /// Per entry, the proven bound on the absolute rounding error in units of u (no division).
-    pub bounds: Option<&'a [f64]>,
+    /// The proven bound on the rounding error, and its domain.
+    pub rounding: &'a Rounding,
     /// The program follows the claim's left side as written rather than its expansion.
     pub written: bool,
 }
@@ -131,22 +131,70 @@ pub(crate) fn lines(f: &DocFacts) -> Vec<String> {
     d.push(format!(" Output: {layout}."));
     let how = if f.written { "evaluated as written in the claim" } else { "expanded and optimised" };
     d.push(format!(" Cost: {} ({how}).", f.ops));
-    d.push(rounding(f.bounds, p.entries.shape));
+    d.push(rounding(f.rounding, p.entries.shape));
     d
 }
 
-/// The proven rounding-error bound, per entry in the claim's order (rows for a matrix).
-fn rounding(bounds: Option<&[f64]>, shape: Shape) -> String {
-    let Some(b) = bounds else {
-        return " Rounding: no bound is stated (the program divides, so its error over a box of inputs is unbounded near a zero divisor).".to_string();
-    };
+/// A kernel's proven rounding-error bound, with the domain it is proven over.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Rounding {
+    /// Per entry, in units of u, for inputs in the box |xᵢ| ≤ 1.
+    Box(Vec<f64>),
+    /// The normalised form: for every nonzero quaternion `q` (the parameter's name) when
+    /// `scale_invariant`, else for 1/4 ≤ |q|² ≤ 1; every other input in [−1, 1].
+    Normalised { q: String, bound: crate::codegen::bound::NormalisedBound, others: bool },
+    /// No bound, and why.
+    Unbounded(String),
+}
+
+impl Rounding {
+    /// Per entry, in units of u, if a bound is proven.
+    pub fn bounds(&self) -> Option<Vec<f64>> {
+        match self {
+            Rounding::Box(b) => Some(b.clone()),
+            Rounding::Normalised { bound, .. } => Some(bound.bounds.clone()),
+            Rounding::Unbounded(_) => None,
+        }
+    }
+}
+
+/// The standard model the bounds assume, as the docs state it.
+pub(crate) const MODEL: &str = "proven by forward error analysis of this program: each operation (+ − × / √, correctly rounded) is exact times (1 + δ), |δ| ≤ u, no underflow or overflow, higher-order terms included, magnitudes and divisors' lower bounds by exact interval arithmetic over the domain";
+
+/// Bounds as the docs list them: rows of a matrix split by `;`.
+pub(crate) fn list_bounds(b: &[f64], shape: Shape) -> String {
     let show = |x: &f64| format!("{x}");
-    let list = if shape == Shape::Matrix && b.len() == 9 {
+    if shape == Shape::Matrix && b.len() == 9 {
         b.chunks(3).map(|r| r.iter().map(show).collect::<Vec<_>>().join(", ")).collect::<Vec<_>>().join("; ")
     } else {
         b.iter().map(show).collect::<Vec<_>>().join(", ")
-    };
-    format!(
-        " Rounding (proven by forward error analysis of this program: each operation exact times (1 + δ), |δ| ≤ u, no underflow or overflow, higher-order terms included): for inputs with every entry in [−1, 1] (the unit sphere lies inside), the absolute error of each entry against this program evaluated exactly at the same inputs is at most [{list}] u, u = 2⁻²⁴ for f32 and 2⁻⁵³ for f64."
-    )
+    }
+}
+
+/// The proven rounding-error bound, per entry in the claim's order (rows for a matrix).
+fn rounding(r: &Rounding, shape: Shape) -> String {
+    let tail = "against this program evaluated exactly at the same inputs";
+    let units = "u = 2⁻²⁴ for f32 and 2⁻⁵³ for f64";
+    match r {
+        Rounding::Unbounded(why) => format!(" Rounding: no bound is stated ({why})."),
+        Rounding::Box(b) => format!(
+            " Rounding ({MODEL}): for inputs with every entry in [−1, 1] (the unit sphere lies inside), the absolute error of each entry {tail} is at most [{}] u, {units}.",
+            list_bounds(b, shape)
+        ),
+        Rounding::Normalised { q, bound, others } => {
+            let others = if *others { ", every other input's entries in [−1, 1]" } else { "" };
+            let domain = if bound.scale_invariant {
+                format!(
+                    "for every `{q}` ≠ 0{others}: proven over 1/4 ≤ |{q}|² ≤ 1 (inside the box |{q}ᵢ| ≤ 1, cut into {} shells a² ≤ |{q}|² ≤ b², |{q}|² ≥ a² bounding the divisor below), and every operation is homogeneous in `{q}` with every entry of degree 0, so scaling `{q}` by a power of two, which is exact, maps any `{q}` ≠ 0 into that shell and changes no rounding error",
+                    bound.shells
+                )
+            } else {
+                format!("for 1/4 ≤ |{q}|² ≤ 1{others} (only there: the program is not homogeneous in `{q}`)")
+            };
+            format!(
+                " Rounding ({MODEL}): {domain}; the absolute error of each entry {tail} is at most [{}] u, {units}.",
+                list_bounds(&bound.bounds, shape)
+            )
+        }
+    }
 }

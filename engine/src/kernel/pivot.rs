@@ -286,6 +286,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
     };
 
     let hypotheses = hypotheses_of(r, &branches);
+    let rounding = crate::codegen::bound::pivot_error_in_u(&slp, &total);
     let q_name = {
         let names = r.names();
         names.into_iter().find(|n| r.symbols_of(n).is_some_and(|v| v == q_vars))
@@ -310,6 +311,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         common: common_ops,
         costs: &costs,
         worst: ops,
+        rounding: &rounding,
     });
     let body = if ctx.select {
         select_body(&slp, &locals, &scalar, &bind, &t, &half, sqrt(&quote!(max)))
@@ -335,7 +337,7 @@ pub(super) fn generate(ctx: &Context, r: &mut Replay) -> Result<Kernel, KernelEr
         claim: labels.join(", "),
         derivation: ctx.name.to_string(),
         hypotheses,
-        error_bounds: None,
+        error_bounds: rounding.as_ref().ok().map(|b| b.bounds.clone()),
     })
 }
 
@@ -414,6 +416,7 @@ struct Docs<'a> {
     common: OpCount,
     costs: &'a [OpCount],
     worst: OpCount,
+    rounding: &'a Result<crate::codegen::bound::PivotBound, String>,
 }
 
 /// The generated doc comment: what was verified, under which hypotheses, what is not polynomial
@@ -464,6 +467,7 @@ fn doc_lines(f: &Docs) -> Vec<String> {
         d.push(input_doc(inp, r));
     }
     d.push(format!(" Output: [{}] (quaternion, in the order of {q}'s entries).", comps.join(", ")));
+    d.push(rounding_line(f));
     if f.select {
         d.push(format!(
             " Cost: every branch, the pivots and the choice, {} (and selects), on every input. Branch-free, and bit for bit the branching form's result: each entry is chosen from the four branches' by the same comparisons.",
@@ -477,4 +481,22 @@ fn doc_lines(f: &Docs) -> Vec<String> {
     }
     d.push(format!(" at most {} in all.", f.worst));
     d
+}
+
+/// The proven rounding bound of the pivoting kernel, and what it covers.
+fn rounding_line(f: &Docs) -> String {
+    let b = match f.rounding {
+        Ok(b) => b,
+        Err(why) => return format!(" Rounding: no bound is stated ({why})."),
+    };
+    let list = b.bounds.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ");
+    format!(
+        " Rounding ({}): for every input matrix with entries in [−1, 1] (rotation matrices lie inside), taken as given (its own rounding before the call is not counted), and given the branch k the comparisons pick, the absolute error of each component against branch k evaluated exactly at the same input — for an exact rotation matrix R(q), that is ±q — is at most [{list}] u, u = 2⁻²⁴ for f32 and 2⁻⁵³ for f64. The comparisons are not analysed, only what they guarantee: the computed pivot of branch k is the largest, each computed pivot is within {} u of the exact one, and the exact pivots sum to {}, so the exact pivot of the branch taken is at least {} − 2·{} u ≥ {}; that lower bound bounds the square root and the division. The select form performs the same operations on the chosen lane, so the bound holds for it too.",
+        super::docs::MODEL,
+        b.pivot_error,
+        f.total,
+        f.total.checked_div(&Rational::from(4)).unwrap_or_else(|| f.total.clone()),
+        b.pivot_error,
+        b.least_pivot
+    )
 }
