@@ -802,7 +802,7 @@ fn measured_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
     for (name, kernel, form) in kernels {
         let bound = proven_bounds(name);
         let mut rng = Rng::new(seed);
-        let mut worst = 0.0f64;
+        let (mut worst, mut worst_u) = (0.0f64, 0.0f64);
         let any_scale = matches!(form, Form::Normalised);
         for i in 0..N_RANDOM {
             let q = match i % 4 {
@@ -830,10 +830,16 @@ fn measured_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
                         c + 1
                     );
                     worst = worst.max(err / b);
+                    worst_u = worst_u.max(err);
                 }
             }
         }
-        eprintln!("{} {name}: the measured error reaches {:.0}% of the proven bound", T::NAME, 100.0 * worst);
+        eprintln!(
+            "{} {name}: max {worst_u:.2} u (proven ≤ {:?} u); the measured error reaches {:.0}% of an entry's proven bound",
+            T::NAME,
+            bound.iter().cloned().fold(0.0, f64::max),
+            100.0 * worst
+        );
     }
 }
 
@@ -885,7 +891,7 @@ fn pivot_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
     for (name, kernel) in kernels {
         let bound = proven_bounds(name);
         let mut rng = Rng::new(seed);
-        let mut worst = 0.0f64;
+        let (mut worst, mut worst_u) = (0.0f64, 0.0f64);
         for i in 0..N_RANDOM {
             let m: [[T; 3]; 3] = if i % 2 == 0 {
                 let [w, x, y, z] = rng.unit_quat();
@@ -896,10 +902,14 @@ fn pivot_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
             };
             let m64: [[f64; 3]; 3] = m.map(|row| row.map(Into::into));
             let got: [f64; 4] = kernel(m).map(Into::into);
-            let best = (0..4)
+            let (best, best_u) = (0..4)
                 .filter_map(|k| shepperd_branch(m64, k).filter(|_| pivot_at_least(m64, k, 0.999_999)))
-                .map(|want| (0..4).map(|j| want[j].error(got[j]).abs() / u / bound[j]).fold(0.0, f64::max))
-                .fold(f64::INFINITY, f64::min);
+                .map(|want| {
+                    let e: Vec<f64> = (0..4).map(|j| want[j].error(got[j]).abs() / u).collect();
+                    ((0..4).map(|j| e[j] / bound[j]).fold(0.0, f64::max), e.into_iter().fold(0.0, f64::max))
+                })
+                .fold((f64::INFINITY, f64::INFINITY), |a, b| if b.0 < a.0 { b } else { a });
+            worst_u = worst_u.max(best_u);
             assert!(
                 best <= 1.0,
                 "{} {name}: {m64:?} → {got:?} is {best}× the proven bound from every branch",
@@ -907,7 +917,12 @@ fn pivot_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
             );
             worst = worst.max(best);
         }
-        eprintln!("{} {name}: the measured error reaches {:.0}% of the proven bound", T::NAME, 100.0 * worst);
+        eprintln!(
+            "{} {name}: max {worst_u:.2} u (proven ≤ {:?} u); the measured error reaches {:.0}% of a component's proven bound",
+            T::NAME,
+            bound.iter().cloned().fold(0.0, f64::max),
+            100.0 * worst
+        );
     }
 }
 
@@ -961,7 +976,7 @@ fn rotation_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
     let u = T::EPS / 2.0;
     let (b_unit, b_any) = (proven_rotate_bounds("rotate_unit"), proven_rotate_bounds("rotate"));
     let mut rng = Rng::new(seed);
-    let mut worst = 0.0f64;
+    let (mut worst, mut worst_unit, mut worst_any) = (0.0f64, 0.0f64, 0.0f64);
     for _ in 0..N_RANDOM {
         let mut r = || T::of(rng.range(-1.0, 1.0));
         let q: [T; 4] = [r(), r(), r(), r()];
@@ -979,11 +994,15 @@ fn rotation_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
                 );
                 worst = worst.max(err / bound);
             }
+            worst_unit = worst_unit.max(unit[i].error(got_unit[i].into()).abs() / u);
+            worst_any = worst_any.max(any[i].error(got_any[i].into()).abs() / u);
         }
     }
     eprintln!(
-        "{} rotate, rotate_unit: the measured error reaches {:.0}% of the proven bound",
+        "{} rotate_unit: max {worst_unit:.2} u (proven ≤ {:?} u); rotate: max {worst_any:.2} u (proven ≤ {:?} u); the measured error reaches {:.0}% of an entry's proven bound",
         T::NAME,
+        b_unit.iter().cloned().fold(0.0, f64::max),
+        b_any.iter().cloned().fold(0.0, f64::max),
         100.0 * worst
     );
 }

@@ -1,10 +1,11 @@
 //! Proven bounds on the rounding error of a generated kernel, by forward error analysis: every
 //! operation's floating-point result is its exact result times (1 + δ) with |δ| ≤ u (the
 //! standard model: round to nearest, no underflow or overflow; IEEE `+ − × / √` are correctly
-//! rounded), the inputs are exact and lie in a stated domain. For each node, exactly over the
-//! rationals, an interval [lo, hi] holding its exact value y over the domain (interval
-//! arithmetic, M = max |y| its magnitude, m = min |y|) and a bound E ≥ |ŷ − y| on the error of
-//! the computed value ŷ:
+//! rounded), the inputs are exact and lie in a stated domain. For each node, an interval
+//! [lo, hi] holding its exact value y over the domain (interval arithmetic, M = max |y| its
+//! magnitude, m = min |y|), a bound E ≥ |ŷ − y| on the error of the computed value ŷ, and where
+//! one holds (products, quotients, roots, sums of like sign) a bound R ≥ |ŷ − y| / |y|, which
+//! gives E ≤ R M:
 //!
 //! ```text
 //! a ± b:  E = P + u (M + P),  P = Ea + Eb
@@ -24,11 +25,15 @@
 //!
 //! Every E is a function of u built from sums, products and quotients by positive quantities
 //! that fall as u grows, so E(u)/u grows with u: a bound computed at u = 2⁻²⁴ (f32) holds for f64
-//! (u = 2⁻⁵³) too. Higher-order terms are included, not dropped. Long rationals are rounded
-//! outward (intervals outward, errors up) to multiples of 2⁻⁹⁶, which keeps every step a bound.
-
-use num_bigint::BigInt;
-use num_rational::BigRational;
+//! (u = 2⁻⁵³) too. Higher-order terms are included, not dropped.
+//!
+//! The analysis itself runs in f64 with directed rounding: every endpoint and every error is the
+//! round-to-nearest result moved one step outward (up for errors and upper ends, down for lower
+//! ends) unless an error-free transformation (two-sum, or a fused multiply-add for ×, / and √)
+//! shows it exact, so each computed number bounds the exact real it stands for. Constants of the
+//! program are exact rationals, bracketed by the neighbouring f64s when they are not one. (Exact
+//! rationals gave the same bounds to two decimals and cost 60× more inside the macro at
+//! opt-level 0.)
 
 use crate::algebra::{Poly, Rational, Var};
 use crate::codegen::slp::{NodeId, SNode, Slp};
@@ -36,258 +41,260 @@ use crate::codegen::slp::{NodeId, SNode, Slp};
 /// The unit roundoff of f32, at which the bounds are computed (they hold for f64 too).
 pub const F32_U_LOG2: u32 = 24;
 
-/// u = 2⁻²⁴.
-pub fn f32_u() -> Rational {
-    Rational::new(1, 1i64 << F32_U_LOG2).expect("2^-24")
+/// u = 2⁻²⁴ (exact in f64).
+pub fn f32_u() -> f64 {
+    1.0 / (1u64 << F32_U_LOG2) as f64
 }
 
-/// Bits after the binary point kept by outward rounding.
-const KEEP_BITS: usize = 96;
-
-/// `x` rounded to a multiple of 2⁻⁹⁶, up (`up`) or down; unchanged when it is short.
-fn round(x: Rational, up: bool) -> Rational {
-    if x.bits() <= 2 * KEEP_BITS as u64 {
+/// The least f64 above `x` (finite `x`); `x` itself for +∞.
+pub fn next_up(x: f64) -> f64 {
+    if x.is_nan() || x == f64::INFINITY {
         return x;
     }
-    let (n, d) = x.numer_denom();
-    let scaled: BigInt = n << KEEP_BITS;
-    let (q, r) = (&scaled / &d, &scaled % &d);
-    // BigInt division truncates towards zero.
-    let exact = r == BigInt::from(0);
-    let q = match (exact, scaled < BigInt::from(0), up) {
-        (true, _, _) => q,
-        (false, false, true) => q + 1,
-        (false, true, false) => q - 1,
-        (false, _, _) => q,
-    };
-    Rational::from_big(BigRational::new(q, BigInt::from(1) << KEEP_BITS))
+    if x == 0.0 {
+        return f64::from_bits(1);
+    }
+    let b = x.to_bits();
+    f64::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
 }
 
-fn up(x: Rational) -> Rational {
-    round(x, true)
+/// The greatest f64 below `x`.
+pub fn next_down(x: f64) -> f64 {
+    -next_up(-x)
 }
 
-fn down(x: Rational) -> Rational {
-    round(x, false)
-}
-
-/// The exact rational value of a finite f64.
-fn of_f64(f: f64) -> Rational {
-    if f == 0.0 || !f.is_finite() {
-        return Rational::zero();
-    }
-    let bits = f.to_bits();
-    let sign = if bits >> 63 == 1 { -1 } else { 1 };
-    let exp = ((bits >> 52) & 0x7ff) as i64;
-    let frac = bits & ((1u64 << 52) - 1);
-    let (mant, e) = if exp == 0 { (frac, -1074) } else { (frac | (1u64 << 52), exp - 1075) };
-    let mut r = Rational::from(sign * mant as i64);
-    let two = Rational::from(2);
-    let half = Rational::new(1, 2).expect("1/2");
-    for _ in 0..e.unsigned_abs() {
-        r = if e > 0 { &r * &two } else { &r * &half };
-    }
-    r
-}
-
-/// A rational r ≥ 0 with r² ≤ x (x ≥ 0), close to √x.
-pub fn sqrt_down(x: &Rational) -> Rational {
-    if !x.is_positive() {
-        return Rational::zero();
-    }
-    if let Some(r) = x.is_square() {
-        return r;
-    }
-    let mut f = x.to_f64().sqrt();
-    loop {
-        let r = of_f64(f);
-        if &(&r * &r) <= x {
-            return r;
-        }
-        f *= 1.0 - 1e-15;
+// Directed operations on f64: the round-to-nearest result r and the sign of the exact
+// remainder (from an error-free transformation: two-sum, or a fused multiply-add, which std
+// computes correctly rounded) say on which side of r the exact result lies; one step to that
+// side brackets it, and an exact result stays as it is.
+fn toward(r: f64, excess: f64, up: bool) -> f64 {
+    match (excess > 0.0, excess < 0.0, up) {
+        (true, _, true) => next_up(r),
+        (_, true, false) => next_down(r),
+        _ => r,
     }
 }
-
-/// A rational r ≥ 0 with r² ≥ x (x ≥ 0), close to √x.
-pub fn sqrt_up(x: &Rational) -> Rational {
-    if !x.is_positive() {
-        return Rational::zero();
+/// a + b − (a + b rounded), exactly (Knuth's two-sum).
+fn sum_excess(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+fn add_up(a: f64, b: f64) -> f64 {
+    let (s, e) = sum_excess(a, b);
+    toward(s, e, true)
+}
+fn add_dn(a: f64, b: f64) -> f64 {
+    let (s, e) = sum_excess(a, b);
+    toward(s, e, false)
+}
+fn sub_up(a: f64, b: f64) -> f64 {
+    add_up(a, -b)
+}
+fn sub_dn(a: f64, b: f64) -> f64 {
+    add_dn(a, -b)
+}
+fn mul_up(a: f64, b: f64) -> f64 {
+    let p = a * b;
+    toward(p, a.mul_add(b, -p), true)
+}
+fn mul_dn(a: f64, b: f64) -> f64 {
+    let p = a * b;
+    toward(p, a.mul_add(b, -p), false)
+}
+/// The sign of a/b − q, from the exact remainder a − q b.
+fn div_excess(a: f64, b: f64) -> (f64, f64) {
+    let q = a / b;
+    let r = (-q).mul_add(b, a);
+    (q, if b > 0.0 { r } else { -r })
+}
+fn div_up(a: f64, b: f64) -> f64 {
+    let (q, e) = div_excess(a, b);
+    toward(q, e, true)
+}
+fn div_dn(a: f64, b: f64) -> f64 {
+    let (q, e) = div_excess(a, b);
+    toward(q, e, false)
+}
+/// A value ≥ √x (x ≥ 0).
+pub fn sqrt_up(x: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
     }
-    if let Some(r) = x.is_square() {
-        return r;
+    let s = x.sqrt();
+    toward(s, (-s).mul_add(s, x), true)
+}
+/// A value ≤ √x, ≥ 0.
+pub fn sqrt_dn(x: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
     }
-    let mut f = x.to_f64().sqrt();
-    loop {
-        let r = of_f64(f);
-        if &(&r * &r) >= x {
-            return r;
-        }
-        f *= 1.0 + 1e-15;
-    }
+    let s = x.sqrt();
+    toward(s, (-s).mul_add(s, x), false).max(0.0)
+}
+/// f64 bounds [lo, hi] of an exact rational.
+fn bracket(c: &Rational) -> (f64, f64) {
+    let f = c.to_f64();
+    if of_f64_is(c, f) { (f, f) } else { (next_down(f), next_up(f)) }
+}
+/// Whether the f64 `f` is exactly `c`.
+fn of_f64_is(c: &Rational, f: f64) -> bool {
+    is_small_float(c) && c.to_f64() == f
 }
 
-/// A closed interval of exact values, lo ≤ hi.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// A closed interval of exact values, lo ≤ hi, with f64 endpoints rounded outward.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Interval {
-    pub lo: Rational,
-    pub hi: Rational,
+    pub lo: f64,
+    pub hi: f64,
 }
 
 impl Interval {
-    pub fn new(lo: Rational, hi: Rational) -> Interval {
+    pub fn new(lo: f64, hi: f64) -> Interval {
         Interval { lo, hi }
     }
 
     /// [−m, m].
-    pub fn symmetric(m: Rational) -> Interval {
-        Interval { lo: -&m, hi: m }
-    }
-
-    pub fn point(c: Rational) -> Interval {
-        Interval { lo: c.clone(), hi: c }
+    pub fn symmetric(m: f64) -> Interval {
+        Interval { lo: -m, hi: m }
     }
 
     /// The largest |y|.
-    pub fn mag(&self) -> Rational {
+    pub fn mag(&self) -> f64 {
         self.lo.abs().max(self.hi.abs())
     }
 
     /// The least |y|: 0 when the interval contains 0.
-    pub fn mig(&self) -> Rational {
-        if self.lo.is_positive() {
-            self.lo.clone()
-        } else if self.hi.is_negative() {
-            -&self.hi
+    pub fn mig(&self) -> f64 {
+        if self.lo > 0.0 {
+            self.lo
+        } else if self.hi < 0.0 {
+            -self.hi
         } else {
-            Rational::zero()
+            0.0
         }
     }
 
     fn add(&self, o: &Interval) -> Interval {
-        Interval::new(down(&self.lo + &o.lo), up(&self.hi + &o.hi))
+        Interval::new(add_dn(self.lo, o.lo), add_up(self.hi, o.hi))
     }
 
     fn sub(&self, o: &Interval) -> Interval {
-        Interval::new(down(&self.lo - &o.hi), up(&self.hi - &o.lo))
+        Interval::new(sub_dn(self.lo, o.hi), sub_up(self.hi, o.lo))
     }
 
     fn neg(&self) -> Interval {
-        Interval::new(-&self.hi, -&self.lo)
+        Interval::new(-self.hi, -self.lo)
     }
 
     fn mul(&self, o: &Interval) -> Interval {
-        let p = [&self.lo * &o.lo, &self.lo * &o.hi, &self.hi * &o.lo, &self.hi * &o.hi];
-        let lo = p.iter().min().expect("four").clone();
-        let hi = p.iter().max().expect("four").clone();
-        Interval::new(down(lo), up(hi))
+        let pairs = [(self.lo, o.lo), (self.lo, o.hi), (self.hi, o.lo), (self.hi, o.hi)];
+        let lo = pairs.iter().map(|&(a, b)| mul_dn(a, b)).fold(f64::INFINITY, f64::min);
+        let hi = pairs.iter().map(|&(a, b)| mul_up(a, b)).fold(f64::NEG_INFINITY, f64::max);
+        Interval::new(lo, hi)
     }
 
     fn square(&self) -> Interval {
         let (m, g) = (self.mag(), self.mig());
-        Interval::new(down(&g * &g), up(&m * &m))
+        Interval::new(mul_dn(g, g).max(0.0), mul_up(m, m))
     }
 
     /// 1 / y, when 0 is not in the interval.
     fn recip(&self) -> Option<Interval> {
-        if self.mig().is_zero() {
+        if self.mig() <= 0.0 {
             return None;
         }
-        Some(Interval::new(down(self.hi.recip()?), up(self.lo.recip()?)))
+        Some(Interval::new(div_dn(1.0, self.hi), div_up(1.0, self.lo)))
     }
 
     /// The part of the interval inside `o` (the domain states `o`); `self` if they do not meet.
     pub fn meet(&self, o: &Interval) -> Interval {
-        let lo = (&self.lo).max(&o.lo).clone();
-        let hi = (&self.hi).min(&o.hi).clone();
-        if lo <= hi { Interval::new(lo, hi) } else { self.clone() }
+        let (lo, hi) = (self.lo.max(o.lo), self.hi.min(o.hi));
+        if lo <= hi { Interval::new(lo, hi) } else { *self }
     }
 }
 
 /// What the analysis knows of one value: where its exact value lies, and how far the computed
 /// one may be from it, absolutely and, where known, relative to the exact value.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Val {
     pub range: Interval,
     /// |ŷ − y| ≤ err.
-    pub err: Rational,
+    pub err: f64,
     /// |ŷ − y| ≤ rel · |y| (products, quotients, roots and sums of like signs keep one).
-    pub rel: Option<Rational>,
+    pub rel: Option<f64>,
 }
 
 impl Val {
-    /// The best absolute error bound: err, or rel · M.
-    fn abs_err(&self) -> Rational {
-        match &self.rel {
-            Some(r) => (r * &self.range.mag()).min(self.err.clone()),
-            None => self.err.clone(),
-        }
-    }
-
     /// Whether the exact value has one sign over the domain (0 allowed).
     fn one_sign(&self) -> bool {
-        !self.range.lo.is_negative() || !self.range.hi.is_positive()
+        self.range.lo >= 0.0 || self.range.hi <= 0.0
     }
 }
 
-/// E = P + u (M + P): the propagated error P and the rounding of a result of magnitude ≤ M + P.
-fn rounded(range: Interval, p: Rational, rel: Option<Rational>, u: &Rational) -> Val {
-    let err = up(&p + &(u * &(&range.mag() + &p)));
-    let mut v = Val { range, err, rel: rel.map(up) };
-    v.err = v.abs_err();
-    v
+/// E = P + u (M + P): the propagated error P and the rounding of a result of magnitude ≤ M + P;
+/// or rel · M when that is smaller.
+fn rounded(range: Interval, p: f64, rel: Option<f64>, u: f64) -> Val {
+    let mut err = add_up(p, mul_up(u, add_up(range.mag(), p)));
+    if let Some(r) = rel {
+        err = err.min(mul_up(r, range.mag()));
+    }
+    Val { range, err, rel }
 }
 
-/// (1 + a)(1 + b)(1 + u) − 1: the relative error of a product of values with relative errors a
-/// and b, rounded once.
-fn rel_product(a: &Rational, b: &Rational, u: &Rational) -> Rational {
-    let one = Rational::one();
-    &(&(&(&one + a) * &(&one + b)) * &(&one + u)) - &one
+/// (1 + a)(1 + b)(1 + u) − 1 = a + b + ab + u (1 + a)(1 + b): the relative error of a product
+/// of values with relative errors a and b, rounded once.
+fn rel_product(a: f64, b: f64, u: f64) -> f64 {
+    let ab = add_up(add_up(a, b), mul_up(a, b));
+    add_up(ab, mul_up(u, add_up(1.0, ab)))
 }
 
 pub fn input(range: Interval) -> Val {
-    Val { range, err: Rational::zero(), rel: Some(Rational::zero()) }
+    Val { range, err: 0.0, rel: Some(0.0) }
 }
 
-pub fn constant(c: &Rational, u: &Rational) -> Val {
-    let (err, rel) =
-        if is_small_float(c) { (Rational::zero(), Rational::zero()) } else { (u * &c.abs(), u.clone()) };
-    Val { range: Interval::point(c.clone()), err, rel: Some(rel) }
+pub fn constant(c: &Rational, u: f64) -> Val {
+    let (lo, hi) = bracket(c);
+    let range = Interval::new(lo, hi);
+    if is_small_float(c) {
+        Val { range, err: 0.0, rel: Some(0.0) }
+    } else {
+        Val { range, err: mul_up(u, range.mag()), rel: Some(u) }
+    }
 }
 
 pub fn neg(a: &Val) -> Val {
-    Val { range: a.range.neg(), err: a.err.clone(), rel: a.rel.clone() }
+    Val { range: a.range.neg(), ..*a }
 }
 
 /// a + b (`minus`: a − b). Of two values of like sign (after the sign of b is flipped for a
 /// difference), the relative error is at most the larger one's, rounded once.
-fn sum(a: &Val, b: &Val, minus: bool, u: &Rational) -> Val {
+fn sum(a: &Val, b: &Val, minus: bool, u: f64) -> Val {
     let range = if minus { a.range.sub(&b.range) } else { a.range.add(&b.range) };
-    let b_range = if minus { b.range.neg() } else { b.range.clone() };
+    let b_range = if minus { b.range.neg() } else { b.range };
     let like = a.one_sign()
         && b.one_sign()
-        && ((!a.range.lo.is_negative() && !b_range.lo.is_negative())
-            || (!a.range.hi.is_positive() && !b_range.hi.is_positive()));
-    let rel = match (&a.rel, &b.rel, like) {
-        (Some(ra), Some(rb), true) => Some(rel_product(ra.max(rb), &Rational::zero(), u)),
+        && ((a.range.lo >= 0.0 && b_range.lo >= 0.0) || (a.range.hi <= 0.0 && b_range.hi <= 0.0));
+    let rel = match (a.rel, b.rel, like) {
+        (Some(ra), Some(rb), true) => Some(rel_product(ra.max(rb), 0.0, u)),
         _ => None,
     };
-    rounded(range, &a.abs_err() + &b.abs_err(), rel, u)
+    rounded(range, add_up(a.err, b.err), rel, u)
 }
 
-pub fn add(a: &Val, b: &Val, u: &Rational) -> Val {
+pub fn add(a: &Val, b: &Val, u: f64) -> Val {
     sum(a, b, false, u)
 }
 
-pub fn sub(a: &Val, b: &Val, u: &Rational) -> Val {
+pub fn sub(a: &Val, b: &Val, u: f64) -> Val {
     sum(a, b, true, u)
 }
 
 /// a · b; `square` when both operands are the same node.
-pub fn mul(a: &Val, b: &Val, square: bool, u: &Rational) -> Val {
+pub fn mul(a: &Val, b: &Val, square: bool, u: f64) -> Val {
     let range = if square { a.range.square() } else { a.range.mul(&b.range) };
-    let (ea, eb) = (a.abs_err(), b.abs_err());
-    let p = &(&(&a.range.mag() * &eb) + &(&b.range.mag() * &ea)) + &(&ea * &eb);
-    let rel = match (&a.rel, &b.rel) {
+    let p = add_up(add_up(mul_up(a.range.mag(), b.err), mul_up(b.range.mag(), a.err)), mul_up(a.err, b.err));
+    let rel = match (a.rel, b.rel) {
         (Some(ra), Some(rb)) => Some(rel_product(ra, rb, u)),
         _ => None,
     };
@@ -295,54 +302,45 @@ pub fn mul(a: &Val, b: &Val, square: bool, u: &Rational) -> Val {
 }
 
 /// a / b, if the divisor's least magnitude exceeds its error.
-pub fn div(a: &Val, b: &Val, u: &Rational) -> Result<Val, String> {
+pub fn div(a: &Val, b: &Val, u: f64) -> Result<Val, String> {
     let mb = b.range.mig();
-    let (ea, eb) = (a.abs_err(), b.abs_err());
-    let gap = down(&mb - &eb);
-    if !gap.is_positive() {
+    let gap = sub_dn(mb, b.err);
+    if gap <= 0.0 {
         return Err(format!(
-            "a divisor's magnitude is not bounded away from its error over the domain (least |b| = {}, error ≤ {})",
-            mb.to_f64(),
-            eb.to_f64()
+            "a divisor's magnitude is not bounded away from its error over the domain (least |b| = {mb}, error ≤ {})",
+            b.err
         ));
     }
     let recip = b.range.recip().ok_or("a divisor may vanish")?;
     let range = a.range.mul(&recip);
-    let p = &ea.checked_div(&gap).expect("gap > 0")
-        + &(&a.range.mag() * &eb).checked_div(&(&mb * &gap)).expect("mb, gap > 0");
-    // (1 + ra)(1 + u) / (1 − rb) − 1, for rb < 1.
-    let one = Rational::one();
-    let rel = match (&a.rel, &b.rel) {
-        (Some(ra), Some(rb)) if rb < &one => {
-            let grown = &(&one + ra) * &(&one + u);
-            Some(&grown.checked_div(&(&one - rb)).expect("rb < 1") - &one)
+    let p = add_up(div_up(a.err, gap), div_up(mul_up(a.range.mag(), b.err), mul_dn(mb, gap)));
+    // (1 + ra)(1 + u) / (1 − rb) − 1 = (ra + rb + u + ra u) / (1 − rb), for rb < 1.
+    let rel = match (a.rel, b.rel) {
+        (Some(ra), Some(rb)) if rb < 0.5 => {
+            let num = add_up(add_up(ra, rb), mul_up(u, add_up(1.0, ra)));
+            Some(div_up(num, sub_dn(1.0, rb)))
         }
         _ => None,
     };
-    Ok(rounded(range, up(p), rel, u))
+    Ok(rounded(range, p, rel, u))
 }
 
 /// √a, if the operand's least value exceeds its error.
-pub fn sqrt(a: &Val, u: &Rational) -> Result<Val, String> {
-    let lo = &a.range.lo;
-    let ea = a.abs_err();
-    let gap = down(lo - &ea);
-    if !gap.is_positive() && !(ea.is_zero() && !lo.is_negative()) {
+pub fn sqrt(a: &Val, u: f64) -> Result<Val, String> {
+    let lo = a.range.lo;
+    let gap = sub_dn(lo, a.err);
+    if !(gap > 0.0 || (a.err == 0.0 && lo >= 0.0)) {
         return Err(format!(
-            "a square root's operand is not bounded away from 0 by more than its error (least value {}, error ≤ {})",
-            lo.to_f64(),
-            ea.to_f64()
+            "a square root's operand is not bounded away from 0 by more than its error (least value {lo}, error ≤ {})",
+            a.err
         ));
     }
-    let range = Interval::new(sqrt_down(lo), sqrt_up(&a.range.hi));
-    let p = if ea.is_zero() {
-        Rational::zero()
-    } else {
-        ea.checked_div(&(&sqrt_down(&gap) + &sqrt_down(lo))).expect("positive")
-    };
-    // √(1 + r) − 1 ≤ r/2 and 1 − √(1 − r) ≤ r for 0 ≤ r ≤ 1: the relative error at most r, rounded once.
-    let rel = a.rel.as_ref().filter(|r| r <= &&Rational::one()).map(|r| rel_product(r, &Rational::zero(), u));
-    Ok(rounded(range, up(p), rel, u))
+    let range = Interval::new(sqrt_dn(lo), sqrt_up(a.range.hi));
+    let p = if a.err == 0.0 { 0.0 } else { div_up(a.err, add_dn(sqrt_dn(gap), sqrt_dn(lo))) };
+    // √(1 + r) − 1 ≤ r/2 and 1 − √(1 − r) ≤ r for 0 ≤ r ≤ 1: the relative error at most r,
+    // rounded once.
+    let rel = a.rel.filter(|r| *r <= 1.0).map(|r| rel_product(r, 0.0, u));
+    Ok(rounded(range, p, rel, u))
 }
 
 /// Every node of `slp`, inputs in the given intervals; `known` narrows a node's interval where
@@ -351,19 +349,19 @@ pub fn analyse(
     slp: &Slp,
     inputs: &[Interval],
     known: &dyn Fn(NodeId) -> Option<Interval>,
-    u: &Rational,
+    u: f64,
 ) -> Result<Vec<Val>, String> {
     let live = slp.live();
     let mut v: Vec<Val> = Vec::with_capacity(slp.nodes().len());
     for (i, n) in slp.nodes().iter().enumerate() {
         if !live[i] {
             // Not computed: a placeholder no live node reads.
-            v.push(input(Interval::point(Rational::zero())));
+            v.push(input(Interval::new(0.0, 0.0)));
             continue;
         }
         let g = |id: &NodeId| &v[id.0 as usize];
         let mut x = match n {
-            SNode::Input(k) => input(inputs[*k].clone()),
+            SNode::Input(k) => input(inputs[*k]),
             SNode::Const(c) => constant(c, u),
             SNode::Add(a, b) => add(g(a), g(b), u),
             SNode::Sub(a, b) => sub(g(a), g(b), u),
@@ -373,6 +371,12 @@ pub fn analyse(
         };
         if let Some(k) = known(NodeId(i as u32)) {
             x.range = x.range.meet(&k);
+            if let Some(r) = x.rel {
+                x.err = x.err.min(mul_up(r, x.range.mag()));
+            }
+        }
+        if !(x.err.is_finite() && x.range.lo.is_finite() && x.range.hi.is_finite()) {
+            return Err("a magnitude or an error overflows".to_string());
         }
         v.push(x);
     }
@@ -380,9 +384,9 @@ pub fn analyse(
 }
 
 /// An error bound in units of u = 2⁻²⁴, rounded up to two decimals.
-pub fn in_u(e: &Rational) -> f64 {
-    let k = (e * &Rational::from(1i64 << F32_U_LOG2)).to_f64();
-    // Rounded up, with a margin for the conversion to f64.
+pub fn in_u(e: f64) -> f64 {
+    // e · 2²⁴ is exact; the margin covers the rounding of the product by 100.
+    let k = e * (1u64 << F32_U_LOG2) as f64;
     ((k * 100.0) * (1.0 + 1e-12)).ceil() / 100.0
 }
 
@@ -390,9 +394,9 @@ pub fn in_u(e: &Rational) -> f64 {
 /// divisor's magnitude has no positive lower bound over the box (then no bound holds there).
 pub fn absolute_error_in_u(slp: &Slp) -> Option<Vec<f64>> {
     let u = f32_u();
-    let inputs = vec![Interval::symmetric(Rational::one()); slp.inputs.len()];
-    let v = analyse(slp, &inputs, &|_| None, &u).ok()?;
-    Some(slp.outputs.iter().map(|o| in_u(&v[o.0 as usize].err)).collect())
+    let inputs = vec![Interval::symmetric(1.0); slp.inputs.len()];
+    let v = analyse(slp, &inputs, &|_| None, u).ok()?;
+    Some(slp.outputs.iter().map(|o| in_u(v[o.0 as usize].err)).collect())
 }
 
 /// The bound of a program that divides by the squared norm of a quaternion input.
@@ -420,58 +424,69 @@ pub fn normalised_error_in_u(
     let u = f32_u();
     let values = crate::codegen::verify::values(slp, inputs);
     let q_vars: Vec<Var> = q.iter().map(|&i| inputs[i].0).collect();
-    let facts: Vec<Option<Fact>> = values.iter().map(|(n, d)| fact(n, d, n2, &q_vars)).collect();
-    const SHELLS: i64 = 8;
-    let mut worst = vec![Rational::zero(); slp.outputs.len()];
+    let live = slp.live();
+    let facts: Vec<Option<Fact>> =
+        values.iter().zip(&live).map(|((n, d), &l)| if l { fact(n, d, n2, &q_vars) } else { None }).collect();
+    const SHELLS: u32 = 8;
+    let mut worst = vec![0.0f64; slp.outputs.len()];
     for k in 0..SHELLS {
-        let a = Rational::new(SHELLS + k, 2 * SHELLS).expect("a");
-        let b = Rational::new(SHELLS + k + 1, 2 * SHELLS).expect("b");
+        // a = (8 + k)/16 and b = (9 + k)/16 are exact in f64, and so are their squares.
+        let a = f64::from(SHELLS + k) / f64::from(2 * SHELLS);
+        let b = f64::from(SHELLS + k + 1) / f64::from(2 * SHELLS);
         let ranges: Vec<Interval> = (0..slp.inputs.len())
-            .map(|i| Interval::symmetric(if q.contains(&i) { b.clone() } else { Rational::one() }))
+            .map(|i| Interval::symmetric(if q.contains(&i) { b } else { 1.0 }))
             .collect();
-        let known = |id: NodeId| facts[id.0 as usize].as_ref().map(|f| f.range(&a, &b));
-        let v = analyse(slp, &ranges, &known, &u)?;
+        let known = |id: NodeId| facts[id.0 as usize].as_ref().map(|f| f.range(a, b));
+        let v = analyse(slp, &ranges, &known, u)?;
         for (w, o) in worst.iter_mut().zip(&slp.outputs) {
-            let e = &v[o.0 as usize].err;
-            if e > w {
-                *w = e.clone();
-            }
+            *w = w.max(v[o.0 as usize].err);
         }
     }
     let scale_invariant = degrees(slp, q).is_some_and(|d| slp.outputs.iter().all(|o| d[o.0 as usize] == 0));
-    Ok(NormalisedBound { bounds: worst.iter().map(in_u).collect(), shells: SHELLS as usize, scale_invariant })
+    Ok(NormalisedBound {
+        bounds: worst.into_iter().map(in_u).collect(),
+        shells: SHELLS as usize,
+        scale_invariant,
+    })
 }
 
 /// What the shell tells of a node whose exact value is N / D with N homogeneous of degree 0, 1
 /// or 2 in q alone and D a constant or a constant times |q|².
 struct Fact {
-    /// N = c |q|² exactly (c ≠ 0): the value is c [a², b²] (D constant) or c / D's constant.
-    multiple: Option<Rational>,
-    /// |N| ≤ g |q|^degree: Gershgorin's bound on the form's matrix (degree 2), the coefficient
-    /// vector's norm rounded up (degree 1), or |N| (degree 0).
-    g: Rational,
+    /// N = c |q|² exactly (c ≠ 0): bounds on c / D's constant.
+    multiple: Option<(f64, f64)>,
+    /// |N| / |D's constant| ≤ g |q|^degree: Gershgorin's bound on the form's matrix (degree 2),
+    /// the coefficient vector's norm (degree 1), or |N| (degree 0), all rounded up.
+    g: f64,
     degree: u32,
-    /// D = den_c, or D = den_c |q|² when `over_norm`.
-    den_c: Rational,
+    /// D = its constant times |q|².
     over_norm: bool,
 }
 
 impl Fact {
-    /// The node's interval over a² ≤ |q|² ≤ b².
-    fn range(&self, a: &Rational, b: &Rational) -> Interval {
+    /// The node's interval over a² ≤ |q|² ≤ b² (a, b, a², b² exact).
+    fn range(&self, a: f64, b: f64) -> Interval {
         let (a2, b2) = (a * a, b * b);
-        if let Some(c) = &self.multiple {
-            let c = c.checked_div(&self.den_c).expect("nonzero");
-            let (x, y) = if self.over_norm { (c.clone(), c) } else { (&c * &a2, &c * &b2) };
-            return Interval::new(x.clone().min(y.clone()), x.max(y));
+        if let Some((lo, hi)) = self.multiple {
+            if self.over_norm {
+                return Interval::new(lo, hi);
+            }
+            let ends = [mul_dn(lo, a2), mul_dn(lo, b2), mul_dn(hi, a2), mul_dn(hi, b2)];
+            let ends_up = [mul_up(lo, a2), mul_up(lo, b2), mul_up(hi, a2), mul_up(hi, b2)];
+            return Interval::new(
+                ends.into_iter().fold(f64::INFINITY, f64::min),
+                ends_up.into_iter().fold(f64::NEG_INFINITY, f64::max),
+            );
         }
-        // |N| ≤ g |q|^k, |q| ≤ b; over |q|², |q|^(k−2) ≤ b^(k−2) for k ≥ 2, a^(k−2) below.
-        let g = self.g.checked_div(&self.den_c.abs()).expect("nonzero");
+        // |N| ≤ g |q|^k with |q| ≤ b; over |q|², |q|^(k−2) ≤ b^(k−2) for k ≥ 2, ≤ a^(k−2) below.
+        let g = self.g;
         let m = match (self.over_norm, self.degree) {
-            (false, k) => &g * &b.pow(k),
+            (false, 0) => g,
+            (false, 1) => mul_up(g, b),
+            (false, _) => mul_up(g, b2),
             (true, 2) => g,
-            (true, 1) => g.checked_div(a).expect("a > 0"),
-            (true, _) => g.checked_div(&a2).expect("a > 0"),
+            (true, 1) => div_up(g, a),
+            (true, _) => div_up(g, a2),
         };
         Interval::symmetric(m)
     }
@@ -503,13 +518,13 @@ fn fact(n: &Poly, d: &Poly, n2: &Poly, q: &[Var]) -> Option<Fact> {
     let multiple = match (n2.leading(), n.leading()) {
         (Some((ln, cn)), Some((lm, cm))) if ln == lm => {
             let c = cm.checked_div(cn)?;
-            (n2.scale(&c) == *n).then_some(c)
+            (n2.scale(&c) == *n).then(|| bracket(&c.checked_div(&den_c).expect("nonzero")))
         }
         _ => None,
     };
     let g = match degree {
         0 => n.as_constant().unwrap_or_default().abs(),
-        1 => sqrt_up(&n.terms().iter().fold(Rational::zero(), |acc, (_, c)| &acc + &(c * c))),
+        1 => n.terms().iter().fold(Rational::zero(), |acc, (_, c)| &acc + &(c * c)),
         _ => {
             // The symmetric matrix A of N = qᵀ A q; |N| ≤ ρ(|A|) |q|² ≤ (max row sum of |A|) |q|².
             let mut rows = vec![Rational::zero(); q.len()];
@@ -530,7 +545,12 @@ fn fact(n: &Poly, d: &Poly, n2: &Poly, q: &[Var]) -> Option<Fact> {
             rows.into_iter().max().unwrap_or_default()
         }
     };
-    Some(Fact { multiple, g, degree, den_c, over_norm })
+    // Degree 1: g is the squared norm of the coefficients so far.
+    let g = g.checked_div(&den_c.abs()).expect("nonzero");
+    let g = if degree == 1 { sqrt_up(bracket(&g).1) } else { bracket(&g).1 };
+    // Degree 1 divided by |den_c| before the root: √(Σc²)/|den_c| = √(Σc²/den_c²).
+    let g = if degree == 1 { div_up(g, sqrt_dn(bracket(&den_c.abs()).0)) } else { g };
+    Some(Fact { multiple, g, degree, over_norm })
 }
 
 /// Each node's degree of homogeneity in the inputs `q`, or `None` if some sum mixes degrees.
@@ -561,8 +581,8 @@ fn degrees(slp: &Slp, q: &[usize]) -> Option<Vec<i32>> {
 pub struct PivotBound {
     /// Per component of the result, over all four branches, in units of u.
     pub bounds: Vec<f64>,
-    /// The least exact pivot of a branch the comparisons can pick (a lower bound), as f64
-    /// rounded down.
+    /// The least exact pivot of a branch the comparisons can pick (a lower bound), rounded down
+    /// to six decimals.
     pub least_pivot: f64,
     /// The largest error of a computed pivot, in units of u.
     pub pivot_error: f64,
@@ -581,33 +601,28 @@ pub fn pivot_error_in_u(slp: &Slp, total: &Rational) -> Result<PivotBound, Strin
     if slp.outputs.len() != 16 {
         return Err("a pivoting program has 16 outputs".to_string());
     }
-    let inputs = vec![Interval::symmetric(Rational::one()); slp.inputs.len()];
-    let v = analyse(slp, &inputs, &|_| None, &u)?;
+    let inputs = vec![Interval::symmetric(1.0); slp.inputs.len()];
+    let v = analyse(slp, &inputs, &|_| None, u)?;
     let at = |k: usize, j: usize| &v[slp.outputs[4 * k + j].0 as usize];
-    let e_max = (0..4).map(|k| at(k, k).err.clone()).max().expect("four");
-    let quarter = total.checked_div(&Rational::from(4)).expect("4");
-    let half = constant(&Rational::new(1, 2).expect("1/2"), &u);
-    let mut worst = vec![Rational::zero(); 4];
-    let mut least: Option<Rational> = None;
+    let e_max = (0..4).map(|k| at(k, k).err).fold(0.0, f64::max);
+    let quarter = bracket(&total.checked_div(&Rational::from(4)).expect("4")).0;
+    let half = constant(&Rational::new(1, 2).expect("1/2"), u);
+    let mut worst = [0.0f64; 4];
+    let mut least = f64::INFINITY;
     for k in 0..4 {
         let t = at(k, k);
-        let floor = down(&(&quarter - &t.err) - &e_max);
-        let pivot =
-            Val { range: t.range.meet(&Interval::new(floor.clone(), t.range.hi.clone())), ..t.clone() };
-        least = Some(least.map_or(floor.clone(), |l: Rational| l.min(floor)));
-        let root = sqrt(&pivot, &u)?;
-        let scale = div(&half, &root, &u)?;
+        let floor = sub_dn(sub_dn(quarter, t.err), e_max);
+        let pivot = Val { range: t.range.meet(&Interval::new(floor, t.range.hi)), ..*t };
+        least = least.min(floor);
+        let root = sqrt(&pivot, u)?;
+        let scale = div(&half, &root, u)?;
         for (j, w) in worst.iter_mut().enumerate() {
-            let c = if j == k { mul(&root, &half, false, &u) } else { mul(at(k, j), &scale, false, &u) };
-            if c.err > *w {
-                *w = c.err;
-            }
+            let c = if j == k { mul(&root, &half, false, u) } else { mul(at(k, j), &scale, false, u) };
+            *w = w.max(c.err);
         }
     }
-    let least = least.expect("four branches");
-    // Rounded down for display.
-    let least_pivot = (least.to_f64() * 1e6).floor() / 1e6;
-    Ok(PivotBound { bounds: worst.iter().map(in_u).collect(), least_pivot, pivot_error: in_u(&e_max) })
+    let least_pivot = (least * 1e6).floor() / 1e6;
+    Ok(PivotBound { bounds: worst.into_iter().map(in_u).collect(), least_pivot, pivot_error: in_u(e_max) })
 }
 
 /// Whether `c` is exactly a float with a 24-bit significand (and so exact in f32 and f64).
@@ -654,23 +669,40 @@ mod tests {
         assert_eq!(absolute_error_in_u(&p).unwrap(), [3.01]);
     }
 
-    #[test]
-    fn rational_square_roots_bracket() {
-        for x in [Rational::from(2), Rational::new(1, 3).unwrap(), Rational::new(9, 4).unwrap()] {
-            let (lo, hi) = (sqrt_down(&x), sqrt_up(&x));
-            assert!(&(&lo * &lo) <= &x && &(&hi * &hi) >= &x, "{x}");
-            assert!((hi.to_f64() - lo.to_f64()) <= 1e-14 * x.to_f64().sqrt(), "{x}");
+    /// The exact rational value of a finite f64.
+    fn of_f64(f: f64) -> Rational {
+        if f == 0.0 {
+            return Rational::zero();
         }
-        assert_eq!(sqrt_down(&Rational::new(9, 4).unwrap()), Rational::new(3, 2).unwrap());
+        let bits = f.to_bits();
+        let sign = if bits >> 63 == 1 { -1 } else { 1 };
+        let exp = ((bits >> 52) & 0x7ff) as i64;
+        let frac = bits & ((1u64 << 52) - 1);
+        let (mant, e) = if exp == 0 { (frac, -1074) } else { (frac | (1u64 << 52), exp - 1075) };
+        let p = Rational::from(2).pow(e.unsigned_abs() as u32);
+        let m = Rational::from(sign * mant as i64);
+        if e >= 0 { &m * &p } else { m.checked_div(&p).expect("2^k") }
     }
 
     #[test]
-    fn outward_rounding_keeps_the_bound() {
-        let x = Rational::new(1, 3).unwrap().pow(200);
-        assert!(up(x.clone()) >= x && down(x.clone()) <= x);
-        assert!(up(x.clone()) > down(x.clone()));
-        let y = -Rational::new(2, 7).unwrap().pow(90);
-        assert!(up(y.clone()) >= y && down(y.clone()) <= y);
+    fn directed_operations_bracket_the_exact_result() {
+        let (a, b) = (0.1f64, 3.0f64);
+        for (lo, hi, exact) in [
+            (add_dn(a, b), add_up(a, b), &of_f64(a) + &of_f64(b)),
+            (mul_dn(a, b), mul_up(a, b), &of_f64(a) * &of_f64(b)),
+            (div_dn(a, b), div_up(a, b), of_f64(a).checked_div(&of_f64(b)).unwrap()),
+        ] {
+            assert!(of_f64(lo) <= exact && exact <= of_f64(hi) && lo < hi);
+        }
+        let (lo, hi) = (sqrt_dn(2.0), sqrt_up(2.0));
+        let two = Rational::from(2);
+        assert!(&of_f64(lo) * &of_f64(lo) <= two && &of_f64(hi) * &of_f64(hi) >= two);
+        assert_eq!(next_up(0.0), f64::from_bits(1));
+        assert_eq!(next_down(1.0), 1.0 - f64::EPSILON / 2.0);
+        let third = Rational::new(1, 3).unwrap();
+        let (lo, hi) = bracket(&third);
+        assert!(of_f64(lo) < third && third < of_f64(hi));
+        assert_eq!(bracket(&Rational::new(1, 2).unwrap()), (0.5, 0.5));
     }
 
     /// f32 evaluation of a program (the operations in node order, one rounding each).
@@ -730,7 +762,6 @@ mod tests {
         let b = normalised_error_in_u(&p, &vars, &[0, 1, 2, 3], &n2).unwrap();
         assert!(b.scale_invariant);
         assert!(absolute_error_in_u(&p).is_none(), "over the box the divisor may vanish");
-        let u = f32_u();
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
         let mut next = || {
             seed ^= seed << 13;
@@ -773,7 +804,6 @@ mod tests {
         let (p, vars, n2) = normalised_program();
         let b = normalised_error_in_u(&p, &vars, &[0, 1, 2, 3], &n2).unwrap();
         let too_small: Vec<f64> = b.bounds.iter().map(|x| x / 10.0).collect();
-        let u = f32_u();
         let mut caught = false;
         let mut seed = 0x1234_5678_9abc_def1u64;
         for _ in 0..4000 {

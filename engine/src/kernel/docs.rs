@@ -159,7 +159,7 @@ impl Rounding {
 }
 
 /// The standard model the bounds assume, as the docs state it.
-pub(crate) const MODEL: &str = "proven by forward error analysis of this program: each operation (+ − × / √, correctly rounded) is exact times (1 + δ), |δ| ≤ u, no underflow or overflow, higher-order terms included, magnitudes and divisors' lower bounds by exact interval arithmetic over the domain";
+pub(crate) const MODEL: &str = "proven by forward error analysis of this program: each operation (+ − × / √, correctly rounded) is exact times (1 + δ), |δ| ≤ u, no underflow or overflow, higher-order terms included, magnitudes, relative errors and divisors' lower bounds by interval arithmetic over the domain, rounded outward";
 
 /// Bounds as the docs list them: rows of a matrix split by `;`.
 pub(crate) fn list_bounds(b: &[f64], shape: Shape) -> String {
