@@ -122,6 +122,49 @@ fn check(expected: usize, found: usize) -> Result<(), LengthMismatch> {
     if expected == found { Ok(()) } else { Err(LengthMismatch { expected, found }) }
 }
 
+/// `N` values of `T` that every arithmetic operation treats lane by lane: a generated kernel run
+/// on `Lanes` computes `N` elements at once, each lane with exactly the operations (and so the
+/// rounding) of the kernel on `T`, so the results are the per-element kernel's bit for bit. Its
+/// operations are plain loops over arrays, which LLVM turns into full-width SIMD; the batch
+/// loops use it where LLVM would not vectorise the per-element kernel across elements itself.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Lanes<T, const N: usize>(pub(crate) [T; N]);
+
+macro_rules! lanes_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<T: Real, const N: usize> core::ops::$tr for Lanes<T, N> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                let mut r = self.0;
+                for (a, b) in r.iter_mut().zip(o.0) {
+                    *a = *a $op b;
+                }
+                Lanes(r)
+            }
+        }
+    };
+}
+lanes_op!(Add, add, +);
+lanes_op!(Sub, sub, -);
+lanes_op!(Mul, mul, *);
+lanes_op!(Div, div, /);
+
+impl<T: Real, const N: usize> core::ops::Neg for Lanes<T, N> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Lanes(self.0.map(|a| -a))
+    }
+}
+
+impl<T: Real, const N: usize> Real for Lanes<T, N> {
+    #[inline(always)]
+    fn constant(num: i64, den: i64) -> Self {
+        Lanes([T::constant(num, den); N])
+    }
+}
+
 /// The AoS loop shared by every kernel: a zip, so there is no index to check.
 ///
 /// Explicit chunks of 2, 4 and 8 elements (`chunks_exact`, per-element or array-mapped bodies)
@@ -129,7 +172,10 @@ fn check(expected: usize, found: usize) -> Result<(), LengthMismatch> {
 /// In f64 LLVM packs the arithmetic within one element instead of vectorising across elements;
 /// the same loop over glam's shape of the formula (`1 − (yy + zz)`, where the unit kernel has
 /// `(1 − yy) − zz` with `1 − yy` shared by two entries) is vectorised two elements at a time and
-/// runs about 30% faster. That is a property of the generated kernel, not of this loop.
+/// runs about 30% faster. That is a property of the generated kernel, not of this loop. Two and
+/// four elements at a time through `Lanes` (the kernel on lane arrays, gathered from and
+/// scattered to the interleaved arrays) measured no faster: 5.1 and 5.9 µs per 1,024 against
+/// glam's 2.7 and 3.6 in the same runs (f64, on a loaded machine).
 #[inline(always)]
 fn aos<T: Copy>(
     q: &[[T; 4]],
@@ -446,6 +492,7 @@ fn soa_stream<T: Stream>(
     q: QuatSoa<'_, T>,
     out: MatSoa<'_, T>,
     kernel: impl Fn([T; 4]) -> [[T; 3]; 3] + Copy,
+    wide: impl Fn([Lanes<T, BLOCK>; 4]) -> [[Lanes<T, BLOCK>; 3]; 3],
 ) -> Result<(), LengthMismatch> {
     let n = q.w.len();
     check(n, q.x.len())?;
@@ -480,7 +527,6 @@ fn soa_stream<T: Stream>(
     let ms = outs.map(|m| m.as_mut_ptr());
     let (w, x, y, z) = (&q.w[head..tail], &q.x[head..tail], &q.y[head..tail], &q.z[head..tail]);
     for b in 0..blocks {
-        let mut buf = [[zero; BLOCK]; 9];
         let o = b * BLOCK;
         // Out of cache the loop waits on its loads: ask for each input line 1 KiB ahead (the
         // hardware prefetcher alone left it ~35% above the streaming floor in f32, ~45% in f64).
@@ -496,13 +542,14 @@ fn soa_stream<T: Stream>(
                 };
             }
         }
-        let (w, x, y, z) = (&w[o..o + BLOCK], &x[o..o + BLOCK], &y[o..o + BLOCK], &z[o..o + BLOCK]);
-        for l in 0..BLOCK {
-            let r = kernel([w[l], x[l], y[l], z[l]]);
-            for (e, v) in r.as_flattened().iter().enumerate() {
-                buf[e][l] = *v;
-            }
-        }
+        // The whole block at once: each lane runs the kernel's operations on one element.
+        let lane = |s: &[T]| {
+            let mut a = [zero; BLOCK];
+            a.copy_from_slice(&s[o..o + BLOCK]);
+            Lanes(a)
+        };
+        let r = wide([lane(w), lane(x), lane(y), lane(z)]);
+        let buf: [[T; BLOCK]; 9] = core::array::from_fn(|e| r[e / 3][e % 3].0);
         for (e, p) in ms.iter().enumerate() {
             // SAFETY: every output has length `n` and `head + o + BLOCK <= tail <= n`; the
             // pointers come from the `&mut` slices, which nothing else touches meanwhile.
@@ -543,7 +590,7 @@ pub fn rotation_unit_soa_stream<T: Stream>(
     q: QuatSoa<'_, T>,
     out: MatSoa<'_, T>,
 ) -> Result<(), LengthMismatch> {
-    soa_stream(q, out, kernels::rotation_unit)
+    soa_stream(q, out, kernels::rotation_unit, kernels::rotation_unit)
 }
 
 /// [`rotation_normalised_soa`] with non-temporal stores (see [`rotation_unit_soa_stream`]).
@@ -555,7 +602,7 @@ pub fn rotation_normalised_soa_stream<T: Stream>(
     q: QuatSoa<'_, T>,
     out: MatSoa<'_, T>,
 ) -> Result<(), LengthMismatch> {
-    soa_stream(q, out, kernels::rotation_normalised)
+    soa_stream(q, out, kernels::rotation_normalised, kernels::rotation_normalised)
 }
 
 /// [`rotation_homogeneous_soa`] with non-temporal stores (see [`rotation_unit_soa_stream`]).
@@ -567,7 +614,7 @@ pub fn rotation_homogeneous_soa_stream<T: Stream>(
     q: QuatSoa<'_, T>,
     out: MatSoa<'_, T>,
 ) -> Result<(), LengthMismatch> {
-    soa_stream(q, out, kernels::rotation_homogeneous)
+    soa_stream(q, out, kernels::rotation_homogeneous, kernels::rotation_homogeneous)
 }
 
 #[cfg(test)]
