@@ -309,6 +309,27 @@ fn stream_soa_f64(q: [&[f64]; 4], out: [&mut [f64]; 9]) {
     unsafe { _mm_sfence() };
 }
 
+#[cfg(feature = "rayon")]
+fn arr<S, const N: usize>(v: Vec<S>) -> [S; N] {
+    v.try_into().unwrap_or_else(|_| unreachable!())
+}
+
+/// The streaming floor on rayon's threads: the arrays split like the parallel batches split
+/// them (halves at multiples of 16 elements, down to `batch::par::CHUNK`).
+#[cfg(feature = "rayon")]
+fn stream_soa_par<T: Scalar + Send + Sync>(q: [&[T]; 4], out: [&mut [T]; 9]) {
+    let n = q[0].len();
+    if n <= batch::par::CHUNK {
+        T::stream_soa(q, out);
+        return;
+    }
+    let mid = (n / 2) / 16 * 16;
+    let (q0, q1): (Vec<&[T]>, Vec<&[T]>) = q.iter().map(|s| s.split_at(mid)).unzip();
+    let (m0, m1): (Vec<&mut [T]>, Vec<&mut [T]>) = out.into_iter().map(|s| s.split_at_mut(mid)).unzip();
+    let (a, b) = ((arr(q0), arr(m0)), (arr(q1), arr(m1)));
+    rayon::join(|| stream_soa_par(a.0, a.1), || stream_soa_par(b.0, b.1));
+}
+
 // ---------------------------------------------------------------------------------------------
 // Groups
 
@@ -372,6 +393,29 @@ fn group<T: Scalar>(c: &mut Criterion, n: usize, label: &str) {
             T::stream_soa(black_box([q.w, q.x, q.y, q.z]), black_box(out.m))
         })
     });
+    #[cfg(feature = "rayon")]
+    if n > 1 << 20 {
+        // The multi-threaded batches (chunks of `batch::par::CHUNK` on rayon's threads), and the
+        // streaming floor split the same way over the same threads: what the memory takes.
+        let par: [(&str, SoaFn<T>); 2] = [
+            ("versor_unit_soa_par", batch::par::rotation_unit_soa),
+            ("versor_unit_soa_stream_par", batch::par::rotation_unit_soa_stream),
+        ];
+        for (name, f) in par {
+            g.bench_function(name, |b| {
+                b.iter(|| {
+                    let (q, out) = d.soa();
+                    f(black_box(q), black_box(out)).unwrap()
+                })
+            });
+        }
+        g.bench_function("floor_soa_stream_par", |b| {
+            b.iter(|| {
+                let (q, out) = d.soa();
+                stream_soa_par::<T>(black_box([q.w, q.x, q.y, q.z]), black_box(out.m))
+            })
+        });
+    }
     g.finish();
 }
 

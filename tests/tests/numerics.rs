@@ -725,6 +725,73 @@ fn batches_equal_per_element_kernels_f32() {
     batches_equal_kernels::<f32>(0x5eed_0020);
 }
 
+/// The multi-threaded batches (feature `rayon`) against the single-threaded ones, bit for bit,
+/// on a batch that splits into several chunks with a ragged end; and their length check.
+fn parallel_batches_equal_single_threaded<T: Float + Send + Sync + batch::Stream>(seed: u64) {
+    type SoaFn<T> = for<'a> fn(QuatSoa<'a, T>, MatSoa<'a, T>) -> Result<(), batch::LengthMismatch>;
+    let n = 2 * batch::par::CHUNK + 37;
+    let mut rng = Rng::new(seed);
+    let q: Vec<[T; 4]> =
+        (0..n).map(|i| cast(if i % 2 == 0 { rng.unit_quat() } else { rng.scaled_quat() })).collect();
+    let comp = |k: usize| q.iter().map(|c| c[k]).collect::<Vec<T>>();
+    let (w, x, y, z) = (comp(0), comp(1), comp(2), comp(3));
+    let pairs: [(&str, SoaFn<T>, SoaFn<T>); 6] = [
+        ("unit", batch::par::rotation_unit_soa, batch::rotation_unit_soa),
+        ("normalised", batch::par::rotation_normalised_soa, batch::rotation_normalised_soa),
+        ("homogeneous", batch::par::rotation_homogeneous_soa, batch::rotation_homogeneous_soa),
+        ("unit stream", batch::par::rotation_unit_soa_stream, batch::rotation_unit_soa_stream),
+        (
+            "normalised stream",
+            batch::par::rotation_normalised_soa_stream,
+            batch::rotation_normalised_soa_stream,
+        ),
+        (
+            "homogeneous stream",
+            batch::par::rotation_homogeneous_soa_stream,
+            batch::rotation_homogeneous_soa_stream,
+        ),
+    ];
+    for (name, par, single) in pairs {
+        let mut a = vec![vec![T::of(f64::NAN); n]; 9];
+        let mut b = vec![vec![T::of(f64::NAN); n]; 9];
+        let run = |f: SoaFn<T>, m: &mut Vec<Vec<T>>| {
+            let [m0, m1, m2, m3, m4, m5, m6, m7, m8]: &mut [Vec<T>; 9] = m.as_mut_slice().try_into().unwrap();
+            let out = MatSoa { m: [m0, m1, m2, m3, m4, m5, m6, m7, m8].map(|v| v.as_mut_slice()) };
+            f(QuatSoa { w: &w, x: &x, y: &y, z: &z }, out).unwrap();
+        };
+        run(par, &mut a);
+        run(single, &mut b);
+        for k in 0..9 {
+            for e in 0..n {
+                assert_eq!(
+                    Into::<f64>::into(a[k][e]).to_bits(),
+                    Into::<f64>::into(b[k][e]).to_bits(),
+                    "{} {name}: entry {k} of element {e}",
+                    T::NAME
+                );
+            }
+        }
+    }
+    // A length mismatch is found before anything is written.
+    let mut m = vec![vec![T::of(0.0); n]; 9];
+    m[8].pop();
+    let [m0, m1, m2, m3, m4, m5, m6, m7, m8]: &mut [Vec<T>; 9] = m.as_mut_slice().try_into().unwrap();
+    let out = MatSoa { m: [m0, m1, m2, m3, m4, m5, m6, m7, m8].map(|v| v.as_mut_slice()) };
+    let err = batch::par::rotation_unit_soa(QuatSoa { w: &w, x: &x, y: &y, z: &z }, out).unwrap_err();
+    assert_eq!(err, batch::LengthMismatch { expected: n, found: n - 1 });
+    assert!(m[0].iter().all(|v| Into::<f64>::into(*v) == 0.0));
+}
+
+#[test]
+fn parallel_batches_equal_single_threaded_f32() {
+    parallel_batches_equal_single_threaded::<f32>(0x9a_01);
+}
+
+#[test]
+fn parallel_batches_equal_single_threaded_f64() {
+    parallel_batches_equal_single_threaded::<f64>(0x9a_02);
+}
+
 #[test]
 fn batch_length_mismatch_is_an_error() {
     let q = [[1.0f64, 0.0, 0.0, 0.0]; 3];
