@@ -787,13 +787,8 @@ mod tests {
             }
         }
         eprintln!("normalised program: bounds {:?} u, worst found {worst:?} u", b.bounds);
-        for k in 0..2 {
-            assert!(
-                worst[k] > b.bounds[k] / 10.0,
-                "entry {k}: the worst found, {} u, is below a tenth of {} u",
-                worst[k],
-                b.bounds[k]
-            );
+        for (k, (w, bound)) in worst.iter().zip(&b.bounds).enumerate() {
+            assert!(*w > bound / 10.0, "entry {k}: the worst found, {w} u, is below a tenth of {bound} u");
         }
     }
 
@@ -849,9 +844,9 @@ mod tests {
             outs.push(t);
         }
         let mut o = Vec::new();
-        for k in 0..4 {
+        for (k, &t) in outs.iter().enumerate() {
             for j in 0..4 {
-                o.push(if j == k { outs[k] } else { diff });
+                o.push(if j == k { t } else { diff });
             }
         }
         p.outputs = o;
