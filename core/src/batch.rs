@@ -424,6 +424,9 @@ pub fn quaternion_from_rotation_soa<T: RealOrd>(
 /// array in flight overflow the write-combining buffers).
 const BLOCK: usize = 16;
 
+/// Elements the streaming loops compute at once (one `Lanes`): one SSE vector of f32.
+const LANES: usize = 4;
+
 mod sealed {
     pub trait Sealed {}
     impl Sealed for f32 {}
@@ -494,7 +497,7 @@ fn soa_stream<T: Stream>(
     q: QuatSoa<'_, T>,
     out: MatSoa<'_, T>,
     kernel: impl Fn([T; 4]) -> [[T; 3]; 3] + Copy,
-    wide: impl Fn([Lanes<T, BLOCK>; 4]) -> [[Lanes<T, BLOCK>; 3]; 3],
+    wide: impl Fn([Lanes<T, LANES>; 4]) -> [[Lanes<T, LANES>; 3]; 3],
 ) -> Result<(), LengthMismatch> {
     let n = q.w.len();
     check(n, q.x.len())?;
@@ -544,14 +547,20 @@ fn soa_stream<T: Stream>(
                 };
             }
         }
-        // The whole block at once: each lane runs the kernel's operations on one element.
-        let lane = |s: &[T]| {
-            let mut a = [zero; BLOCK];
-            a.copy_from_slice(&s[o..o + BLOCK]);
-            Lanes(a)
-        };
-        let r = wide([lane(w), lane(x), lane(y), lane(z)]);
-        let buf: [[T; BLOCK]; 9] = core::array::from_fn(|e| r[e / 3][e % 3].0);
+        // The block in groups of `LANES` elements: each lane runs the kernel's operations on one
+        // element. (The whole block of 16 as one `Lanes` spilled most of its values to the stack.)
+        let mut buf = [[zero; BLOCK]; 9];
+        for g in (0..BLOCK).step_by(LANES) {
+            let lane = |s: &[T]| {
+                let mut a = [zero; LANES];
+                a.copy_from_slice(&s[o + g..o + g + LANES]);
+                Lanes(a)
+            };
+            let r = wide([lane(w), lane(x), lane(y), lane(z)]);
+            for (e, b) in buf.iter_mut().enumerate() {
+                b[g..g + LANES].copy_from_slice(&r[e / 3][e % 3].0);
+            }
+        }
         for (e, p) in ms.iter().enumerate() {
             // SAFETY: every output has length `n` and `head + o + BLOCK <= tail <= n`; the
             // pointers come from the `&mut` slices, which nothing else touches meanwhile.
