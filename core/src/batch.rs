@@ -177,7 +177,9 @@ impl<T: Real, const N: usize> Real for Lanes<T, N> {
 /// runs about 30% faster. That is a property of the generated kernel, not of this loop. Two and
 /// four elements at a time through `Lanes` (the kernel on lane arrays, gathered from and
 /// scattered to the interleaved arrays) measured no faster: 5.1 and 5.9 µs per 1,024 against
-/// glam's 2.7 and 3.6 in the same runs (f64, on a loaded machine).
+/// glam's 2.7 and 3.6 in the same runs (f64, on a loaded machine); blocks of 16 transposed into
+/// stack arrays and run through the SoA loop took 12.0 µs against glam's 3.6 (scalar stores
+/// read back as vectors defeat store forwarding).
 #[inline(always)]
 fn aos<T: Copy>(
     q: &[[T; 4]],
