@@ -16,6 +16,8 @@
 //!   [`kernels::quaternion_from_rotation`] (in the f32 SoA loop its branch-free twin
 //!   [`kernels::quaternion_from_rotation_select`], same bits): [`quaternion_from_rotation_aos`]
 //!   and, over [`MatSoaRef`] into [`QuatSoaMut`], [`quaternion_from_rotation_soa`];
+//! - with the feature `rayon` (off by default), `batch::par`: the SoA loops, plain and streaming, on
+//!   rayon's threads in chunks of `par::CHUNK` elements, bit for bit the same results;
 //! - [`LengthMismatch`], the only error: every function checks all lengths first and returns it
 //!   without writing anything; none of them panics.
 //!
@@ -122,6 +124,49 @@ fn check(expected: usize, found: usize) -> Result<(), LengthMismatch> {
     if expected == found { Ok(()) } else { Err(LengthMismatch { expected, found }) }
 }
 
+/// `N` values of `T` that every arithmetic operation treats lane by lane: a generated kernel run
+/// on `Lanes` computes `N` elements at once, each lane with exactly the operations (and so the
+/// rounding) of the kernel on `T`, so the results are the per-element kernel's bit for bit. Its
+/// operations are plain loops over arrays, which LLVM turns into full-width SIMD; the batch
+/// loops use it where LLVM would not vectorise the per-element kernel across elements itself.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Lanes<T, const N: usize>(pub(crate) [T; N]);
+
+macro_rules! lanes_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<T: Real, const N: usize> core::ops::$tr for Lanes<T, N> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                let mut r = self.0;
+                for (a, b) in r.iter_mut().zip(o.0) {
+                    *a = *a $op b;
+                }
+                Lanes(r)
+            }
+        }
+    };
+}
+lanes_op!(Add, add, +);
+lanes_op!(Sub, sub, -);
+lanes_op!(Mul, mul, *);
+lanes_op!(Div, div, /);
+
+impl<T: Real, const N: usize> core::ops::Neg for Lanes<T, N> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Lanes(self.0.map(|a| -a))
+    }
+}
+
+impl<T: Real, const N: usize> Real for Lanes<T, N> {
+    #[inline(always)]
+    fn constant(num: i64, den: i64) -> Self {
+        Lanes([T::constant(num, den); N])
+    }
+}
+
 /// The AoS loop shared by every kernel: a zip, so there is no index to check.
 ///
 /// Explicit chunks of 2, 4 and 8 elements (`chunks_exact`, per-element or array-mapped bodies)
@@ -129,7 +174,12 @@ fn check(expected: usize, found: usize) -> Result<(), LengthMismatch> {
 /// In f64 LLVM packs the arithmetic within one element instead of vectorising across elements;
 /// the same loop over glam's shape of the formula (`1 − (yy + zz)`, where the unit kernel has
 /// `(1 − yy) − zz` with `1 − yy` shared by two entries) is vectorised two elements at a time and
-/// runs about 30% faster. That is a property of the generated kernel, not of this loop.
+/// runs about 30% faster. That is a property of the generated kernel, not of this loop. Two and
+/// four elements at a time through `Lanes` (the kernel on lane arrays, gathered from and
+/// scattered to the interleaved arrays) measured no faster: 5.1 and 5.9 µs per 1,024 against
+/// glam's 2.7 and 3.6 in the same runs (f64, on a loaded machine); blocks of 16 transposed into
+/// stack arrays and run through the SoA loop took 12.0 µs against glam's 3.6 (scalar stores
+/// read back as vectors defeat store forwarding).
 #[inline(always)]
 fn aos<T: Copy>(
     q: &[[T; 4]],
@@ -376,6 +426,9 @@ pub fn quaternion_from_rotation_soa<T: RealOrd>(
 /// array in flight overflow the write-combining buffers).
 const BLOCK: usize = 16;
 
+/// Elements the streaming loops compute at once (one `Lanes`): one SSE vector of f32.
+const LANES: usize = 4;
+
 mod sealed {
     pub trait Sealed {}
     impl Sealed for f32 {}
@@ -446,6 +499,7 @@ fn soa_stream<T: Stream>(
     q: QuatSoa<'_, T>,
     out: MatSoa<'_, T>,
     kernel: impl Fn([T; 4]) -> [[T; 3]; 3] + Copy,
+    wide: impl Fn([Lanes<T, LANES>; 4]) -> [[Lanes<T, LANES>; 3]; 3],
 ) -> Result<(), LengthMismatch> {
     let n = q.w.len();
     check(n, q.x.len())?;
@@ -480,7 +534,6 @@ fn soa_stream<T: Stream>(
     let ms = outs.map(|m| m.as_mut_ptr());
     let (w, x, y, z) = (&q.w[head..tail], &q.x[head..tail], &q.y[head..tail], &q.z[head..tail]);
     for b in 0..blocks {
-        let mut buf = [[zero; BLOCK]; 9];
         let o = b * BLOCK;
         // Out of cache the loop waits on its loads: ask for each input line 1 KiB ahead (the
         // hardware prefetcher alone left it ~35% above the streaming floor in f32, ~45% in f64).
@@ -496,11 +549,18 @@ fn soa_stream<T: Stream>(
                 };
             }
         }
-        let (w, x, y, z) = (&w[o..o + BLOCK], &x[o..o + BLOCK], &y[o..o + BLOCK], &z[o..o + BLOCK]);
-        for l in 0..BLOCK {
-            let r = kernel([w[l], x[l], y[l], z[l]]);
-            for (e, v) in r.as_flattened().iter().enumerate() {
-                buf[e][l] = *v;
+        // The block in groups of `LANES` elements: each lane runs the kernel's operations on one
+        // element. (The whole block of 16 as one `Lanes` spilled most of its values to the stack.)
+        let mut buf = [[zero; BLOCK]; 9];
+        for g in (0..BLOCK).step_by(LANES) {
+            let lane = |s: &[T]| {
+                let mut a = [zero; LANES];
+                a.copy_from_slice(&s[o + g..o + g + LANES]);
+                Lanes(a)
+            };
+            let r = wide([lane(w), lane(x), lane(y), lane(z)]);
+            for (e, b) in buf.iter_mut().enumerate() {
+                b[g..g + LANES].copy_from_slice(&r[e / 3][e % 3].0);
             }
         }
         for (e, p) in ms.iter().enumerate() {
@@ -543,7 +603,7 @@ pub fn rotation_unit_soa_stream<T: Stream>(
     q: QuatSoa<'_, T>,
     out: MatSoa<'_, T>,
 ) -> Result<(), LengthMismatch> {
-    soa_stream(q, out, kernels::rotation_unit)
+    soa_stream(q, out, kernels::rotation_unit, kernels::rotation_unit)
 }
 
 /// [`rotation_normalised_soa`] with non-temporal stores (see [`rotation_unit_soa_stream`]).
@@ -555,7 +615,7 @@ pub fn rotation_normalised_soa_stream<T: Stream>(
     q: QuatSoa<'_, T>,
     out: MatSoa<'_, T>,
 ) -> Result<(), LengthMismatch> {
-    soa_stream(q, out, kernels::rotation_normalised)
+    soa_stream(q, out, kernels::rotation_normalised, kernels::rotation_normalised)
 }
 
 /// [`rotation_homogeneous_soa`] with non-temporal stores (see [`rotation_unit_soa_stream`]).
@@ -567,7 +627,153 @@ pub fn rotation_homogeneous_soa_stream<T: Stream>(
     q: QuatSoa<'_, T>,
     out: MatSoa<'_, T>,
 ) -> Result<(), LengthMismatch> {
-    soa_stream(q, out, kernels::rotation_homogeneous)
+    soa_stream(q, out, kernels::rotation_homogeneous, kernels::rotation_homogeneous)
+}
+
+/// Multi-threaded batches (feature `rayon`, off by default) for batches far larger than the
+/// cache, where one core does not reach the machine's memory bandwidth.
+///
+/// Each function splits all thirteen slices at the same element into halves, recursively with
+/// `rayon::join`, down to chunks of at most [`par::CHUNK`] elements, and runs the
+/// single-threaded batch of the same name on each chunk: every thread streams through its own
+/// contiguous part of every array. The split points are multiples of 16 elements (64 bytes in
+/// f32, 128 in f64), so chunks keep the arrays' alignment and the streaming variants write whole
+/// cache lines. The result is the single-threaded result bit for bit: each element is computed
+/// by the same kernel, whichever thread runs it. Batches of at most `CHUNK` elements run on the
+/// calling thread.
+///
+/// Memory-bound work scales with memory bandwidth, not with the core count: see
+/// `docs/performance.md` for what it measured.
+#[cfg(feature = "rayon")]
+pub mod par {
+    use super::{LengthMismatch, MatSoa, QuatSoa, Stream, check};
+    use crate::Real;
+
+    /// The largest chunk one thread converts in one piece: 65,536 elements (1 MiB of f32 input
+    /// and output, 6.5 MiB in f64), large enough that splitting costs nothing measurable.
+    pub const CHUNK: usize = 1 << 16;
+
+    type Batch<T> = fn(QuatSoa<'_, T>, MatSoa<'_, T>) -> Result<(), LengthMismatch>;
+
+    /// Splits `q` and `out` at `mid`.
+    #[allow(clippy::type_complexity)]
+    fn split<'a, T>(
+        q: QuatSoa<'a, T>,
+        out: MatSoa<'a, T>,
+        mid: usize,
+    ) -> ((QuatSoa<'a, T>, MatSoa<'a, T>), (QuatSoa<'a, T>, MatSoa<'a, T>)) {
+        let (w0, w1) = q.w.split_at(mid);
+        let (x0, x1) = q.x.split_at(mid);
+        let (y0, y1) = q.y.split_at(mid);
+        let (z0, z1) = q.z.split_at(mid);
+        let mut lo: [&mut [T]; 9] = Default::default();
+        let mut hi: [&mut [T]; 9] = Default::default();
+        for (k, m) in out.m.into_iter().enumerate() {
+            let (a, b) = m.split_at_mut(mid);
+            lo[k] = a;
+            hi[k] = b;
+        }
+        (
+            (QuatSoa { w: w0, x: x0, y: y0, z: z0 }, MatSoa { m: lo }),
+            (QuatSoa { w: w1, x: x1, y: y1, z: z1 }, MatSoa { m: hi }),
+        )
+    }
+
+    /// Runs `batch` on chunks of at most `CHUNK` elements in parallel; lengths checked first.
+    fn run<T: Real + Send + Sync>(
+        q: QuatSoa<'_, T>,
+        out: MatSoa<'_, T>,
+        batch: Batch<T>,
+    ) -> Result<(), LengthMismatch> {
+        let n = q.w.len();
+        check(n, q.x.len())?;
+        check(n, q.y.len())?;
+        check(n, q.z.len())?;
+        for m in &out.m {
+            check(n, m.len())?;
+        }
+        go(q, out, batch);
+        Ok(())
+    }
+
+    fn go<T: Real + Send + Sync>(q: QuatSoa<'_, T>, out: MatSoa<'_, T>, batch: Batch<T>) {
+        let n = q.w.len();
+        if n <= CHUNK {
+            // The lengths were checked: this cannot fail.
+            let _ = batch(q, out);
+            return;
+        }
+        let mid = (n / 2) / 16 * 16;
+        let (a, b) = split(q, out, mid);
+        rayon::join(|| go(a.0, a.1, batch), || go(b.0, b.1, batch));
+    }
+
+    /// [`super::rotation_unit_soa`] on all of rayon's threads.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] unless all thirteen slices have the same length; nothing is written then.
+    pub fn rotation_unit_soa<T: Real + Send + Sync>(
+        q: QuatSoa<'_, T>,
+        out: MatSoa<'_, T>,
+    ) -> Result<(), LengthMismatch> {
+        run(q, out, super::rotation_unit_soa)
+    }
+
+    /// [`super::rotation_normalised_soa`] on all of rayon's threads.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] unless all thirteen slices have the same length; nothing is written then.
+    pub fn rotation_normalised_soa<T: Real + Send + Sync>(
+        q: QuatSoa<'_, T>,
+        out: MatSoa<'_, T>,
+    ) -> Result<(), LengthMismatch> {
+        run(q, out, super::rotation_normalised_soa)
+    }
+
+    /// [`super::rotation_homogeneous_soa`] on all of rayon's threads.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] unless all thirteen slices have the same length; nothing is written then.
+    pub fn rotation_homogeneous_soa<T: Real + Send + Sync>(
+        q: QuatSoa<'_, T>,
+        out: MatSoa<'_, T>,
+    ) -> Result<(), LengthMismatch> {
+        run(q, out, super::rotation_homogeneous_soa)
+    }
+
+    /// [`super::rotation_unit_soa_stream`] on all of rayon's threads: the batch for data far
+    /// larger than the cache.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] unless all thirteen slices have the same length; nothing is written then.
+    pub fn rotation_unit_soa_stream<T: Stream + Send + Sync>(
+        q: QuatSoa<'_, T>,
+        out: MatSoa<'_, T>,
+    ) -> Result<(), LengthMismatch> {
+        run(q, out, super::rotation_unit_soa_stream)
+    }
+
+    /// [`super::rotation_normalised_soa_stream`] on all of rayon's threads.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] unless all thirteen slices have the same length; nothing is written then.
+    pub fn rotation_normalised_soa_stream<T: Stream + Send + Sync>(
+        q: QuatSoa<'_, T>,
+        out: MatSoa<'_, T>,
+    ) -> Result<(), LengthMismatch> {
+        run(q, out, super::rotation_normalised_soa_stream)
+    }
+
+    /// [`super::rotation_homogeneous_soa_stream`] on all of rayon's threads.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] unless all thirteen slices have the same length; nothing is written then.
+    pub fn rotation_homogeneous_soa_stream<T: Stream + Send + Sync>(
+        q: QuatSoa<'_, T>,
+        out: MatSoa<'_, T>,
+    ) -> Result<(), LengthMismatch> {
+        run(q, out, super::rotation_homogeneous_soa_stream)
+    }
 }
 
 #[cfg(test)]

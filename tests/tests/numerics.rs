@@ -160,6 +160,11 @@ impl Dd {
         let r = r.sub(o.mul(Dd::of(q2)));
         Dd::renormalise(q1, q2).add(Dd::of(r.hi / o.hi))
     }
+    fn sqrt(self) -> Dd {
+        let s = self.hi.sqrt();
+        let r = self.sub(Dd::of(s).mul(Dd::of(s)));
+        Dd::renormalise(s, r.hi / (2.0 * s))
+    }
     /// The error of `a` against `self`, in f64 (exact for `a` near `self`).
     fn error(self, a: f64) -> f64 {
         (a - self.hi) - self.lo
@@ -720,6 +725,73 @@ fn batches_equal_per_element_kernels_f32() {
     batches_equal_kernels::<f32>(0x5eed_0020);
 }
 
+/// The multi-threaded batches (feature `rayon`) against the single-threaded ones, bit for bit,
+/// on a batch that splits into several chunks with a ragged end; and their length check.
+fn parallel_batches_equal_single_threaded<T: Float + Send + Sync + batch::Stream>(seed: u64) {
+    type SoaFn<T> = for<'a> fn(QuatSoa<'a, T>, MatSoa<'a, T>) -> Result<(), batch::LengthMismatch>;
+    let n = 2 * batch::par::CHUNK + 37;
+    let mut rng = Rng::new(seed);
+    let q: Vec<[T; 4]> =
+        (0..n).map(|i| cast(if i % 2 == 0 { rng.unit_quat() } else { rng.scaled_quat() })).collect();
+    let comp = |k: usize| q.iter().map(|c| c[k]).collect::<Vec<T>>();
+    let (w, x, y, z) = (comp(0), comp(1), comp(2), comp(3));
+    let pairs: [(&str, SoaFn<T>, SoaFn<T>); 6] = [
+        ("unit", batch::par::rotation_unit_soa, batch::rotation_unit_soa),
+        ("normalised", batch::par::rotation_normalised_soa, batch::rotation_normalised_soa),
+        ("homogeneous", batch::par::rotation_homogeneous_soa, batch::rotation_homogeneous_soa),
+        ("unit stream", batch::par::rotation_unit_soa_stream, batch::rotation_unit_soa_stream),
+        (
+            "normalised stream",
+            batch::par::rotation_normalised_soa_stream,
+            batch::rotation_normalised_soa_stream,
+        ),
+        (
+            "homogeneous stream",
+            batch::par::rotation_homogeneous_soa_stream,
+            batch::rotation_homogeneous_soa_stream,
+        ),
+    ];
+    for (name, par, single) in pairs {
+        let mut a = vec![vec![T::of(f64::NAN); n]; 9];
+        let mut b = vec![vec![T::of(f64::NAN); n]; 9];
+        let run = |f: SoaFn<T>, m: &mut Vec<Vec<T>>| {
+            let [m0, m1, m2, m3, m4, m5, m6, m7, m8]: &mut [Vec<T>; 9] = m.as_mut_slice().try_into().unwrap();
+            let out = MatSoa { m: [m0, m1, m2, m3, m4, m5, m6, m7, m8].map(|v| v.as_mut_slice()) };
+            f(QuatSoa { w: &w, x: &x, y: &y, z: &z }, out).unwrap();
+        };
+        run(par, &mut a);
+        run(single, &mut b);
+        for k in 0..9 {
+            for e in 0..n {
+                assert_eq!(
+                    Into::<f64>::into(a[k][e]).to_bits(),
+                    Into::<f64>::into(b[k][e]).to_bits(),
+                    "{} {name}: entry {k} of element {e}",
+                    T::NAME
+                );
+            }
+        }
+    }
+    // A length mismatch is found before anything is written.
+    let mut m = vec![vec![T::of(0.0); n]; 9];
+    m[8].pop();
+    let [m0, m1, m2, m3, m4, m5, m6, m7, m8]: &mut [Vec<T>; 9] = m.as_mut_slice().try_into().unwrap();
+    let out = MatSoa { m: [m0, m1, m2, m3, m4, m5, m6, m7, m8].map(|v| v.as_mut_slice()) };
+    let err = batch::par::rotation_unit_soa(QuatSoa { w: &w, x: &x, y: &y, z: &z }, out).unwrap_err();
+    assert_eq!(err, batch::LengthMismatch { expected: n, found: n - 1 });
+    assert!(m[0].iter().all(|v| Into::<f64>::into(*v) == 0.0));
+}
+
+#[test]
+fn parallel_batches_equal_single_threaded_f32() {
+    parallel_batches_equal_single_threaded::<f32>(0x9a_01);
+}
+
+#[test]
+fn parallel_batches_equal_single_threaded_f64() {
+    parallel_batches_equal_single_threaded::<f64>(0x9a_02);
+}
+
 #[test]
 fn batch_length_mismatch_is_an_error() {
     let q = [[1.0f64, 0.0, 0.0, 0.0]; 3];
@@ -783,28 +855,33 @@ fn proven_bounds(name: &str) -> Vec<f64> {
 }
 
 /// Over random inputs in the box [−1, 1]⁴ and on the unit sphere, each entry's absolute error
-/// against the exact value of the kernel's polynomial is at most its proven bound times u.
+/// against the exact value of the kernel's polynomial is at most its proven bound times u. The
+/// normalised kernel's bound holds for every q ≠ 0, so it also gets quaternions of norm 0.1 to 10
+/// and tiny or huge ones (10⁻⁸, 10⁸: still no underflow or overflow).
 fn measured_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
     let u = T::EPS / 2.0;
     type MatrixKernel<T> = fn([T; 4]) -> [[T; 3]; 3];
-    let kernels: [(&str, MatrixKernel<T>, Form); 2] = [
+    let kernels: [(&str, MatrixKernel<T>, Form); 3] = [
         ("rotation_unit", kernels::rotation_unit, Form::Unit),
         ("rotation_homogeneous", kernels::rotation_homogeneous, Form::Homogeneous),
+        ("rotation_normalised", kernels::rotation_normalised, Form::Normalised),
     ];
     for (name, kernel, form) in kernels {
         let bound = proven_bounds(name);
         let mut rng = Rng::new(seed);
-        let mut worst = 0.0f64;
+        let (mut worst, mut worst_u) = (0.0f64, 0.0f64);
+        let any_scale = matches!(form, Form::Normalised);
         for i in 0..N_RANDOM {
-            let q = if i % 2 == 0 {
-                cast::<T>(rng.unit_quat())
-            } else {
-                cast::<T>([
+            let q = match i % 4 {
+                0 => cast::<T>(rng.unit_quat()),
+                2 if any_scale => cast::<T>(rng.scaled_quat()),
+                3 if any_scale => cast::<T>(rng.unit_quat().map(|c| c * [1e-8, 1e8][i / 4 % 2])),
+                _ => cast::<T>([
                     rng.range(-1.0, 1.0),
                     rng.range(-1.0, 1.0),
                     rng.range(-1.0, 1.0),
                     rng.range(-1.0, 1.0),
-                ])
+                ]),
             };
             let got = to_f64(kernel(q));
             let want = exact(q.map(Into::into), form);
@@ -820,10 +897,16 @@ fn measured_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
                         c + 1
                     );
                     worst = worst.max(err / b);
+                    worst_u = worst_u.max(err);
                 }
             }
         }
-        eprintln!("{} {name}: the measured error reaches {:.0}% of the proven bound", T::NAME, 100.0 * worst);
+        eprintln!(
+            "{} {name}: max {worst_u:.2} u (proven ≤ {:?} u); the measured error reaches {:.0}% of an entry's proven bound",
+            T::NAME,
+            bound.iter().cloned().fold(0.0, f64::max),
+            100.0 * worst
+        );
     }
 }
 
@@ -835,6 +918,97 @@ fn measured_errors_lie_within_the_proven_bounds_f64() {
 #[test]
 fn measured_errors_lie_within_the_proven_bounds_f32() {
     measured_errors_lie_within_the_proven_bounds::<f32>(0xb0_0e);
+}
+
+/// Branch k of Shepperd's method evaluated exactly (double-double) at the matrix `m` (rows): its
+/// right side times 1 / (2 √t_k), entry k as √t_k / 2; `None` when t_k ≤ 0.
+fn shepperd_branch(m: [[f64; 3]; 3], k: usize) -> Option<[Dd; 4]> {
+    let r = |i: usize, j: usize| Dd::of(m[i - 1][j - 1]);
+    let one = Dd::of(1.0);
+    let t = [
+        one.add(r(1, 1)).add(r(2, 2)).add(r(3, 3)),
+        one.add(r(1, 1)).sub(r(2, 2)).sub(r(3, 3)),
+        one.sub(r(1, 1)).add(r(2, 2)).sub(r(3, 3)),
+        one.sub(r(1, 1)).sub(r(2, 2)).add(r(3, 3)),
+    ];
+    let (a, b, c) = (r(3, 2).sub(r(2, 3)), r(1, 3).sub(r(3, 1)), r(2, 1).sub(r(1, 2)));
+    let (d, e, f) = (r(1, 2).add(r(2, 1)), r(1, 3).add(r(3, 1)), r(2, 3).add(r(3, 2)));
+    let rhs = [[t[0], a, b, c], [a, t[1], d, e], [b, d, t[2], f], [c, e, f, t[3]]][k];
+    if t[k].hi <= 0.0 {
+        return None;
+    }
+    let root = t[k].sqrt();
+    let half = Dd::of(0.5);
+    Some(std::array::from_fn(|j| if j == k { root.mul(half) } else { rhs[j].div(root.add(root)) }))
+}
+
+/// `quaternion_from_rotation` and `_select` against their proven bounds, on rotation matrices
+/// (of random unit quaternions, rounded to `T`) and on arbitrary matrices with entries in
+/// [−1, 1], where pivots can be small: the bound holds for the branch taken, against that branch
+/// evaluated exactly at the matrix as given. The branch taken is not observable, so the result
+/// must lie within the bound of some branch whose exact pivot is at least the proven lower bound
+/// (≥ 0.999999); the test fails if it lies within none.
+fn pivot_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
+    let u = T::EPS / 2.0;
+    type PivotKernel<T> = fn([[T; 3]; 3]) -> [T; 4];
+    let kernels: [(&str, PivotKernel<T>); 2] = [
+        ("quaternion_from_rotation", kernels::quaternion_from_rotation),
+        ("quaternion_from_rotation_select", kernels::quaternion_from_rotation_select),
+    ];
+    for (name, kernel) in kernels {
+        let bound = proven_bounds(name);
+        let mut rng = Rng::new(seed);
+        let (mut worst, mut worst_u) = (0.0f64, 0.0f64);
+        for i in 0..N_RANDOM {
+            let m: [[T; 3]; 3] = if i % 2 == 0 {
+                let [w, x, y, z] = rng.unit_quat();
+                let r = UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z)).to_rotation_matrix();
+                std::array::from_fn(|a| std::array::from_fn(|b| T::of(r[(a, b)])))
+            } else {
+                std::array::from_fn(|_| std::array::from_fn(|_| T::of(rng.range(-1.0, 1.0))))
+            };
+            let m64: [[f64; 3]; 3] = m.map(|row| row.map(Into::into));
+            let got: [f64; 4] = kernel(m).map(Into::into);
+            let (best, best_u) = (0..4)
+                .filter_map(|k| shepperd_branch(m64, k).filter(|_| pivot_at_least(m64, k, 0.999_999)))
+                .map(|want| {
+                    let e: Vec<f64> = (0..4).map(|j| want[j].error(got[j]).abs() / u).collect();
+                    ((0..4).map(|j| e[j] / bound[j]).fold(0.0, f64::max), e.into_iter().fold(0.0, f64::max))
+                })
+                .fold((f64::INFINITY, f64::INFINITY), |a, b| if b.0 < a.0 { b } else { a });
+            worst_u = worst_u.max(best_u);
+            assert!(
+                best <= 1.0,
+                "{} {name}: {m64:?} → {got:?} is {best}× the proven bound from every branch",
+                T::NAME
+            );
+            worst = worst.max(best);
+        }
+        eprintln!(
+            "{} {name}: max {worst_u:.2} u (proven ≤ {:?} u); the measured error reaches {:.0}% of a component's proven bound",
+            T::NAME,
+            bound.iter().cloned().fold(0.0, f64::max),
+            100.0 * worst
+        );
+    }
+}
+
+/// Whether branch k's exact pivot t_k is at least `least` (double-double, with a margin far
+/// below the gap to the kernel's proven lower bound).
+fn pivot_at_least(m: [[f64; 3]; 3], k: usize, least: f64) -> bool {
+    let s = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]][k];
+    let t = Dd::of(1.0).add(Dd::of(s[0] * m[0][0])).add(Dd::of(s[1] * m[1][1])).add(Dd::of(s[2] * m[2][2]));
+    t.hi >= least - 1e-12
+}
+
+#[test]
+fn pivot_errors_lie_within_the_proven_bounds_f64() {
+    pivot_errors_lie_within_the_proven_bounds::<f64>(0xb0_0f);
+}
+
+#[test]
+fn pivot_errors_lie_within_the_proven_bounds_f32() {
+    pivot_errors_lie_within_the_proven_bounds::<f32>(0xb0_10);
 }
 
 /// The proven bounds of the vector-rotation kernels of `core/src/rotate.rs`.
@@ -869,7 +1043,7 @@ fn rotation_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
     let u = T::EPS / 2.0;
     let (b_unit, b_any) = (proven_rotate_bounds("rotate_unit"), proven_rotate_bounds("rotate"));
     let mut rng = Rng::new(seed);
-    let mut worst = 0.0f64;
+    let (mut worst, mut worst_unit, mut worst_any) = (0.0f64, 0.0f64, 0.0f64);
     for _ in 0..N_RANDOM {
         let mut r = || T::of(rng.range(-1.0, 1.0));
         let q: [T; 4] = [r(), r(), r(), r()];
@@ -887,11 +1061,15 @@ fn rotation_errors_lie_within_the_proven_bounds<T: Float>(seed: u64) {
                 );
                 worst = worst.max(err / bound);
             }
+            worst_unit = worst_unit.max(unit[i].error(got_unit[i].into()).abs() / u);
+            worst_any = worst_any.max(any[i].error(got_any[i].into()).abs() / u);
         }
     }
     eprintln!(
-        "{} rotate, rotate_unit: the measured error reaches {:.0}% of the proven bound",
+        "{} rotate_unit: max {worst_unit:.2} u (proven ≤ {:?} u); rotate: max {worst_any:.2} u (proven ≤ {:?} u); the measured error reaches {:.0}% of an entry's proven bound",
         T::NAME,
+        b_unit.iter().cloned().fold(0.0, f64::max),
+        b_any.iter().cloned().fold(0.0, f64::max),
         100.0 * worst
     );
 }
