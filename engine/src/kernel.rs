@@ -25,13 +25,13 @@ use crate::codegen::{build, emit, verify};
 use crate::limits::Limits;
 use crate::replay::Replay;
 
-mod args;
-mod claim;
+pub(crate) mod args;
+pub(crate) mod claim;
 mod docs;
-mod form;
-mod load;
+pub(crate) mod form;
+pub(crate) mod load;
 mod pivot;
-mod signature;
+pub(crate) mod signature;
 mod suggest;
 
 pub use args::{Form, KernelArgs};
@@ -163,14 +163,7 @@ pub fn generate(
     let plan = form::plan(&r, &claim, &sig.inputs, form, &limits, form_span, &errs)?;
     let output = signature::output_kind(&sig.ret, plan.entries.shape, args.layout.as_ref())
         .map_err(|(s, m)| errs.at(s, m))?;
-    let input_vars: Vec<Var> = sig.inputs.iter().flat_map(|i| i.vars.clone()).collect();
-    let used = plan.entries.num.iter().chain([&plan.entries.den]).flat_map(|p| p.vars());
-    if let Some(v) = used.into_iter().find(|v| !input_vars.contains(v)) {
-        return Err(errs.at(
-            func.sig.inputs.span(),
-            format!("({}) depends on `{}`, which no parameter provides", claim.label, r.var_name(v)),
-        ));
-    }
+    let input_vars = provided(&r, &claim, &plan, &sig.inputs, func.sig.inputs.span(), &errs)?;
     let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
     let (slp, written) = program(&r, &claim, &plan, &named, &limits, &func.sig, &errs)?;
     let ops = slp.op_count();
@@ -203,8 +196,29 @@ pub fn generate(
     })
 }
 
+/// The symbols the parameters provide, in order; an error on `span` when the plan's entries use
+/// one that no parameter provides.
+pub(crate) fn provided(
+    r: &Replay,
+    claim: &claim::Claim,
+    plan: &form::Plan,
+    inputs: &[signature::Input],
+    span: Span,
+    errs: &Errs,
+) -> Result<Vec<Var>, KernelError> {
+    let input_vars: Vec<Var> = inputs.iter().flat_map(|i| i.vars.clone()).collect();
+    let used = plan.entries.num.iter().chain([&plan.entries.den]).flat_map(|p| p.vars());
+    if let Some(v) = used.into_iter().find(|v| !input_vars.contains(v)) {
+        return Err(errs.at(
+            span,
+            format!("({}) depends on `{}`, which no parameter provides", claim.label, r.var_name(v)),
+        ));
+    }
+    Ok(input_vars)
+}
+
 /// Where errors about the derivation file go: its literal, else the claim's.
-fn derivation_span(args: &KernelArgs) -> Span {
+pub(crate) fn derivation_span(args: &KernelArgs) -> Span {
     match (&args.derivation, &args.claim, &args.branches) {
         (Some(d), _, _) => d.span(),
         (None, Some(c), _) => c.span(),
@@ -289,6 +303,10 @@ pub(crate) struct Errs {
 }
 
 impl Errs {
+    pub(crate) fn new(track: Option<PathBuf>) -> Errs {
+        Errs { track }
+    }
+
     pub(crate) fn at(&self, span: Span, msg: String) -> KernelError {
         KernelError { error: syn::Error::new(span, msg), track: self.track.clone() }
     }

@@ -67,51 +67,7 @@ pub(crate) fn read(
         if inputs.iter().any(|i| i.ident == pi.ident) {
             return Err(errs.on(&pi.ident, format!("`{}` is a parameter twice", pi.ident)));
         }
-        // A derivation name that is not a Rust identifier (`x'`) is written as `emit` spells it (`xp`).
-        let mut pname = pi.ident.to_string();
-        if r.symbols_of(&pname).is_none() {
-            if let Some(n) = r.names().into_iter().find(|n| emit::input_ident(n) == pi.ident) {
-                pname = n;
-            } else {
-                // Rust parameters are snake case, matrices are capitals in print: `m` binds `M`
-                // when the file has no `m` and exactly one name that lowercases to it.
-                let lower: Vec<String> = r
-                    .names()
-                    .into_iter()
-                    .filter(|n| emit::input_ident(n).to_string().to_lowercase() == pname)
-                    .collect();
-                if let [n] = lower.as_slice() {
-                    pname = n.clone();
-                }
-            }
-        }
-        let Some(vars) = r.symbols_of(&pname) else {
-            let len = match n {
-                ParamType::Scalar => 1,
-                ParamType::Array(k) => k,
-                ParamType::Rows => 9,
-            };
-            return Err(errs.at(pi.ident.span(), unknown_parameter(r, &pname, name, len)));
-        };
-        let shape = match vars.len() {
-            1 => Shape::Scalar,
-            3 => Shape::Vector,
-            4 => Shape::Quaternion,
-            9 => Shape::Matrix,
-            _ => return Err(errs.at(pi.ident.span(), format!("`{pname}` has {} components", vars.len()))),
-        };
-        let (want, written) = match shape {
-            Shape::Scalar => (ParamType::Scalar, "`T`".to_string()),
-            Shape::Matrix => (ParamType::Rows, "`[[T; 3]; 3]` (rows)".to_string()),
-            s => (ParamType::Array(s.len()), format!("`[T; {}]`", s.len())),
-        };
-        if n != want {
-            return Err(errs.on(
-                &pt.ty,
-                format!("`{pname}` is {} of the derivation, so its type is {written}", shape.article()),
-            ));
-        }
-        inputs.push(Input { ident: pi.ident.clone(), vars, shape });
+        inputs.push(bind(r, &pi.ident, pi.ident.to_string(), n, &pt.ty, name, errs)?);
     }
     let ret = match &sig.output {
         syn::ReturnType::Type(_, t) => (**t).clone(),
@@ -158,6 +114,66 @@ pub(crate) fn read(
         }
     }
     Ok(Signature { inputs, element, ret })
+}
+
+/// Binds one parameter (`ident`, typed as `n`; `ty` for errors) to the object `pname` of the
+/// derivation, which must be made of distinct symbols and have the parameter's shape. A name that
+/// is not an object is tried as `emit` spells names (`xp` for `x'`) and, for matrices, in lower
+/// case (`m` binds `M`).
+pub(crate) fn bind(
+    r: &mut Replay,
+    ident: &syn::Ident,
+    pname: String,
+    n: ParamType,
+    ty: &dyn ToTokens,
+    name: &str,
+    errs: &Errs,
+) -> Result<Input, KernelError> {
+    // A derivation name that is not a Rust identifier (`x'`) is written as `emit` spells it (`xp`).
+    let mut pname = pname;
+    if r.symbols_of(&pname).is_none() {
+        if let Some(n) = r.names().into_iter().find(|n| emit::input_ident(n) == pname.as_str()) {
+            pname = n;
+        } else {
+            // Rust parameters are snake case, matrices are capitals in print: `m` binds `M`
+            // when the file has no `m` and exactly one name that lowercases to it.
+            let lower: Vec<String> = r
+                .names()
+                .into_iter()
+                .filter(|n| emit::input_ident(n).to_string().to_lowercase() == pname)
+                .collect();
+            if let [n] = lower.as_slice() {
+                pname = n.clone();
+            }
+        }
+    }
+    let Some(vars) = r.symbols_of(&pname) else {
+        let len = match n {
+            ParamType::Scalar => 1,
+            ParamType::Array(k) => k,
+            ParamType::Rows => 9,
+        };
+        return Err(errs.at(ident.span(), unknown_parameter(r, &pname, name, len)));
+    };
+    let shape = match vars.len() {
+        1 => Shape::Scalar,
+        3 => Shape::Vector,
+        4 => Shape::Quaternion,
+        9 => Shape::Matrix,
+        _ => return Err(errs.at(ident.span(), format!("`{pname}` has {} components", vars.len()))),
+    };
+    let (want, written) = match shape {
+        Shape::Scalar => (ParamType::Scalar, "`T`".to_string()),
+        Shape::Matrix => (ParamType::Rows, "`[[T; 3]; 3]` (rows)".to_string()),
+        s => (ParamType::Array(s.len()), format!("`[T; {}]`", s.len())),
+    };
+    if n != want {
+        return Err(errs.on(
+            ty,
+            format!("`{pname}` is {} of the derivation, so its type is {written}", shape.article()),
+        ));
+    }
+    Ok(Input { ident: ident.clone(), vars, shape })
 }
 
 /// The error for a parameter that names no object of distinct symbols: the closest names that
