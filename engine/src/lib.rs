@@ -71,3 +71,4 @@ pub mod codegen;
 #[doc(hidden)]
 pub mod fuzzing;
 pub mod kernel;
+pub mod rustcheck;

@@ -1,0 +1,130 @@
+use super::*;
+
+fn run(args: &str, src: &str) -> Result<Proof, String> {
+    let f: syn::ItemFn = syn::parse_str(src).map_err(|e| e.to_string())?;
+    let func = Function { sig: &f.sig, block: &f.block, self_ty: None };
+    check(args.parse().unwrap(), &func, &[], None).map(|(p, _)| p).map_err(|e| e.error.to_string())
+}
+
+const UNIT: &str = r#"claim = "(A.38)", form = "unit""#;
+const HOMOGENEOUS: &str = r#"claim = "(A.38)""#;
+
+const ROT_UNIT: &str = "fn rot(q: [f64; 4]) -> [[f64; 3]; 3] {
+    let [w, x, y, z] = q;
+    let (x2, y2, z2) = (x + x, y + y, z + z);
+    [
+        [1.0 - (y * y2 + z * z2), x * y2 - w * z2, x * z2 + w * y2],
+        [x * y2 + w * z2, 1.0 - (x * x2 + z * z2), y * z2 - w * x2],
+        [x * z2 - w * y2, y * z2 + w * x2, 1.0 - (x * x2 + y * y2)],
+    ]
+}";
+
+#[test]
+fn a_unit_rotation_is_proved_in_the_unit_form_only() {
+    let p = run(UNIT, ROT_UNIT).unwrap();
+    assert!(p.proved(), "{}", p.text());
+    assert_eq!(p.hypotheses, vec!["A.4".to_string()]);
+    // Homogeneous promises |q|²·R for every q: 1 − 2(q2² + q3²) is not that.
+    let e = run(HOMOGENEOUS, ROT_UNIT).unwrap();
+    let Outcome::Refuted(r) = &e.outcome else { panic!("{}", e.text()) };
+    assert_eq!(r.entry, "entry (1,1)");
+    assert!(r.point.contains("q0 = "), "{}", r.point);
+}
+
+#[test]
+fn a_flipped_sign_is_refuted_with_the_entry_and_a_point() {
+    let bad = ROT_UNIT.replace("x * y2 - w * z2", "x * y2 + w * z2");
+    let p = run(UNIT, &bad).unwrap();
+    let Outcome::Refuted(r) = &p.outcome else { panic!("{}", p.text()) };
+    assert_eq!(r.entry, "entry (1,2)");
+    assert_ne!(r.function_value, r.claim_value);
+    assert!(p.text().contains("counterexample"), "{}", p.text());
+}
+
+#[test]
+fn homogeneous_with_mul_add_powi_and_branches() {
+    let src = "fn rot(q: [f64; 4]) -> [[f64; 3]; 3] {
+        let (a, b, c, d) = (q[0], q[1], q[2], q[3]);
+        let aa = a.powi(2);
+        let m11 = if a > b { aa + b * b - c * c - d * d } else { a.mul_add(a, b * b) - (c * c + d * d) };
+        [
+            [m11, 2.0 * (b * c - a * d), 2.0 * (a * c + b * d)],
+            [2.0 * (b * c + a * d), aa - b * b + c * c - d * d, 2.0 * (c * d - a * b)],
+            [2.0 * (b * d - a * c), 2.0 * (a * b + c * d), aa - b * b - c * c + d * d],
+        ]
+    }";
+    let p = run(HOMOGENEOUS, src).unwrap();
+    assert!(p.proved(), "{}", p.text());
+    assert_eq!(p.paths, 2);
+    // A wrong else branch is found on path 2.
+    let bad = src.replace("- (c * c + d * d)", "- (c * c - d * d)");
+    let p = run(HOMOGENEOUS, &bad).unwrap();
+    let Outcome::Refuted(r) = &p.outcome else { panic!("{}", p.text()) };
+    assert_eq!((r.path, r.paths), (2, 2));
+}
+
+#[test]
+fn divisions_are_side_conditions() {
+    let src = "fn rot(q: [f64; 4]) -> [[f64; 3]; 3] {
+        let [a, b, c, d] = q;
+        let n = a * a + b * b + c * c + d * d;
+        let s = 2.0 / n;
+        [
+            [1.0 - s * (c * c + d * d), s * (b * c - a * d), s * (a * c + b * d)],
+            [s * (b * c + a * d), 1.0 - s * (b * b + d * d), s * (c * d - a * b)],
+            [s * (b * d - a * c), s * (a * b + c * d), 1.0 - s * (b * b + c * c)],
+        ]
+    }";
+    let p = run(r#"claim = "(A.38)", form = "normalised""#, src).unwrap();
+    assert!(p.proved(), "{}", p.text());
+    assert!(p.side_conditions.iter().any(|c| c.contains("≠ 0")), "{:?}", p.side_conditions);
+    assert!(p.statement().contains("≠ 0"), "{}", p.statement());
+}
+
+#[test]
+fn unreadable_constructs_are_located_errors() {
+    for (src, what) in [
+        ("fn r(q: [f64; 4]) -> f64 { let mut s = 0.0; for x in q { s = s + x; } s }", "mut"),
+        ("fn r(q: [f64; 4]) -> [[f64; 3]; 3] { let a = 0.1; [[a; 3]; 3] }", "0.1"),
+        (
+            "fn r(q: [f64; 4]) -> [[f64; 3]; 3] { let a = q[0].sqrt(); [[a, a, a], [a, a, a], [a, a, a]] }",
+            "sqrt",
+        ),
+        ("fn r(q: [f64; 4]) -> [[f64; 3]; 3] { let a = foo(q); a }", "foo"),
+        (
+            "fn r(q: [f64; 4]) -> [[f64; 3]; 3] { let a = q[0] as f32; [[a, a, a], [a, a, a], [a, a, a]] }",
+            "as",
+        ),
+        (
+            "fn r(q: [f64; 4]) -> [[f64; 3]; 3] { let a = q[0] / (q[1] - q[1]); [[a, a, a], [a, a, a], [a, a, a]] }",
+            "zero",
+        ),
+        ("fn r(q: [f64; 4]) -> [[f64; 3]; 3] { println!(\"hi\"); [[q[0]; 3]; 3] }", "println"),
+        ("fn r(q: [f64; 4]) -> [f64; 3] { [q[0], q[1], q[4]] }", "out of bounds"),
+        ("fn r(p: [f64; 4]) -> [[f64; 3]; 3] { [[p[0]; 3]; 3] }", "`p`"),
+    ] {
+        let e = run(UNIT, src).unwrap_err();
+        assert!(e.contains(what), "{src}: {e}");
+    }
+}
+
+#[test]
+fn a_wrong_shape_is_an_error_not_a_verdict() {
+    let e = run(UNIT, "fn r(q: [f64; 4]) -> [f64; 3] { [q[0], q[1], q[2]] }").unwrap_err();
+    assert!(e.contains("matrix"), "{e}");
+}
+
+#[test]
+fn exact_binary_literals_are_read() {
+    let src = "fn s(q: [f64; 4]) -> [[f64; 3]; 3] {
+        let [a, b, c, d] = q;
+        let h = 0.5;
+        let t = 4e0 * h;
+        [
+            [a * a + b * b - c * c - d * d, t * (b * c - a * d), t * (a * c + b * d)],
+            [t * (b * c + a * d), a * a - b * b + c * c - d * d, t * (c * d - a * b)],
+            [t * (b * d - a * c), t * (a * b + c * d), a * a - b * b - c * c + d * d],
+        ]
+    }";
+    assert!(run(HOMOGENEOUS, src).unwrap().proved());
+}
