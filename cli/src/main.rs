@@ -50,6 +50,33 @@ enum Command {
         #[arg(long, default_value = "pub fn rotation(q: [f64; 4]) -> [[f64; 3]; 3];")]
         signature: String,
     },
+    /// Prove a hand-written Rust function against a verified claim, without compiling it: the
+    /// same check as `#[versor::verify]`. Exit 0 when proved, 1 when refuted or undecided, 2 on
+    /// errors (a construct the checker cannot read, a bad argument).
+    Check {
+        /// The Rust source file.
+        file: PathBuf,
+        /// The function: `name`, or `Type::name` for a method in an `impl`.
+        #[arg(long = "fn", value_name = "NAME")]
+        function: String,
+        /// The derivation: a file, or a shipped one as `versor:NAME` (default: the embedded Annex A).
+        #[arg(long)]
+        derivation: Option<String>,
+        /// The label of the claim, e.g. "(A.38)".
+        #[arg(long)]
+        claim: String,
+        /// homogeneous, unit or normalised.
+        #[arg(long, default_value = "homogeneous")]
+        form: String,
+        /// Bind a parameter (or `self`) to the object of the derivation it is, e.g.
+        /// `--bind rotation=q` (repeatable).
+        #[arg(long = "bind", value_name = "PARAM=OBJECT")]
+        binds: Vec<String>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+        #[arg(long = "limit", value_name = "NAME=N")]
+        limits: Vec<String>,
+    },
     /// Render a derivation as Markdown with math, or as one standalone HTML page with MathML:
     /// every equation, its verdict, the errata.
     ///
@@ -237,6 +264,25 @@ fn run(command: Command) -> Result<ExitCode, String> {
             }
             Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
         }
+        Command::Check { file, function, derivation, claim, form, binds, format, limits } => {
+            let answer = check(&file, &function, derivation, &claim, &form, &binds, &limits);
+            match (answer, format) {
+                (Ok(p), Format::Text) => {
+                    out(&p.text());
+                    Ok(if p.proved() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+                }
+                (Ok(p), Format::Json) => {
+                    out(&format!("{}\n", p.to_json()));
+                    Ok(if p.proved() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+                }
+                (Err(msg), Format::Json) => {
+                    out(&format!("{}\n", serde_json::json!({ "verdict": "error", "error": msg })));
+                    eprintln!("versor: {msg}");
+                    Ok(ExitCode::from(2))
+                }
+                (Err(msg), Format::Text) => Err(msg),
+            }
+        }
         Command::Doc { file, format, output, expand, limits } => {
             use versor_cli::docgen;
             let limits = parse_limits(&limits)?;
@@ -271,4 +317,60 @@ fn run(command: Command) -> Result<ExitCode, String> {
             Ok(if verified { ExitCode::SUCCESS } else { ExitCode::FAILURE })
         }
     }
+}
+
+/// `versor check`: reads the file (within `max_file_bytes`), parses it on a thread with a large
+/// stack (syn recurses on nesting), finds the function and runs the check; errors are located
+/// `FILE:LINE:COLUMN`.
+fn check(
+    file: &std::path::Path,
+    function: &str,
+    derivation: Option<String>,
+    claim: &str,
+    form: &str,
+    binds: &[String],
+    limits: &[String],
+) -> Result<versor_engine::rustcheck::Proof, String> {
+    let parsed = parse_limits(limits)?;
+    let text = versor_engine::read_source(file, &parsed)?;
+    let mut args = format!("claim = {claim:?}, form = {form:?}");
+    if let Some(d) = derivation {
+        args.push_str(&format!(", derivation = {d:?}"));
+    }
+    let given: Vec<String> = limits
+        .iter()
+        .filter_map(|s| s.split_once('='))
+        .map(|(n, v)| format!("{} = {}", n.trim(), v.trim()))
+        .collect();
+    if !given.is_empty() {
+        args.push_str(&format!(", limits({})", given.join(", ")));
+    }
+    let mut bound = Vec::new();
+    for b in binds {
+        let (p, o) = b.split_once('=').ok_or_else(|| format!("`--bind {b}`: expected PARAM=OBJECT"))?;
+        bound.push((p.trim().to_string(), o.trim().to_string()));
+    }
+    let shown = file.display().to_string();
+    let function = function.to_string();
+    let job = move || -> Result<versor_engine::rustcheck::Proof, String> {
+        let at = |e: &syn::Error| {
+            let s = e.span().start();
+            format!("{shown}:{}:{}: {e}", s.line, s.column + 1)
+        };
+        let parsed = syn::parse_file(&text).map_err(|e| at(&e))?;
+        let f = versor_engine::rustcheck::find_function(&parsed, &function).map_err(|m| format!("{shown}: {m}"))?;
+        let args: proc_macro2::TokenStream = args.parse().map_err(|e| format!("{e}"))?;
+        let cwd = std::env::current_dir().ok();
+        versor_engine::rustcheck::check(args, &f, &bound, cwd.as_deref()).map(|(p, _)| p).map_err(|e| {
+            // Errors on the arguments have no place in the file.
+            let s = e.error.span().start();
+            if s.line == 0 { e.error.to_string() } else { at(&e.error) }
+        })
+    };
+    std::thread::Builder::new()
+        .stack_size(256 << 20)
+        .spawn(job)
+        .map_err(|e| format!("cannot start the checker: {e}"))?
+        .join()
+        .map_err(|_| "internal error: the checker panicked".to_string())?
 }

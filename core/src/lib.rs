@@ -100,6 +100,10 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 use nalgebra::{Matrix3, Quaternion, RealField, Rotation3, UnitQuaternion};
 
 pub use versor_derive::kernel;
+/// Proves a hand-written function against a verified claim at build time (see
+/// `docs/verifying-code.md`): the function is emitted unchanged when it computes the claim in the
+/// given form, and the build fails with the entry, the difference and a counterexample otherwise.
+pub use versor_derive::verify;
 
 /// Every source file of this crate that declares `#[kernel]`s, by name, with its text: the one
 /// list the `versor` command (`versor emit`, the main job), the generated document and the test

@@ -2,7 +2,9 @@
 //! checking the claim, choosing the form, optimising and emitting — is
 //! [`versor_engine::kernel::expand`], a plain function the engine's tests call directly.
 //!
-//! Use it through the runtime crate, `versor::kernel`; see its documentation for the arguments.
+//! Use it through the runtime crate, `versor::kernel` (and `versor::verify`, which proves a
+//! hand-written function against a claim: [`versor_engine::rustcheck::expand`]); see their
+//! documentation for the arguments.
 
 use proc_macro::TokenStream;
 
@@ -44,4 +46,22 @@ use proc_macro::TokenStream;
 #[proc_macro_attribute]
 pub fn kernel(args: TokenStream, item: TokenStream) -> TokenStream {
     versor_engine::kernel::expand(args.into(), item.into()).into()
+}
+
+/// Proves that a hand-written function computes a verified claim, in exact real arithmetic,
+/// and emits it unchanged; otherwise the build fails with the entry that differs, the
+/// difference and a counterexample input, or with an error on the construct the checker cannot
+/// read.
+///
+/// ```text
+/// #[versor::verify(claim = "(A.38)", form = "unit")]
+/// pub fn rot(q: [f64; 4]) -> [[f64; 3]; 3] { … }
+/// ```
+///
+/// Arguments: `claim` (required), `derivation`, `form = "homogeneous" | "unit" | "normalised"`
+/// and `limits(…)`, with the meanings and the contract of `#[kernel]`. The checker is
+/// `versor_engine::rustcheck`; what it reads is in `docs/verifying-code.md`.
+#[proc_macro_attribute]
+pub fn verify(args: TokenStream, item: TokenStream) -> TokenStream {
+    versor_engine::rustcheck::expand(args.into(), item.into()).into()
 }
