@@ -43,3 +43,17 @@ fn the_readme_examples_are_compiled() {
     }
     assert!(n >= 2, "the README's macro examples: {n}");
 }
+
+/// The example of docs/verifying-code.md is `ui/pass/verify.rs`, verbatim, so it compiles and runs.
+#[test]
+fn the_verifying_code_example_is_compiled() {
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = std::fs::read_to_string(here.join("../docs/verifying-code.md")).unwrap();
+    let pass = std::fs::read_to_string(here.join("ui/pass/verify.rs")).unwrap();
+    let start = doc.find("```rust").expect("a rust example");
+    let block = &doc[start..];
+    let body_start = block.find('\n').unwrap() + 1;
+    let body = &block[body_start..body_start + block[body_start..].find("```").unwrap()];
+    assert!(body.contains("#[verify("), "{body}");
+    assert!(pass.contains(body), "docs/verifying-code.md example not in ui/pass/verify.rs:\n{body}");
+}

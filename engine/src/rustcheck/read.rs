@@ -235,6 +235,17 @@ impl Context {
                     return err_on(&c.func, "only calls of named glam constructors are read by the checker");
                 };
                 let segs: Vec<String> = p.path.segments.iter().map(|s| s.ident.to_string()).collect();
+                // `<T as versor::Real>::constant(n, d)`, as generated kernels write n/d.
+                if segs.last().is_some_and(|s| s == "constant") && (p.qself.is_some() || segs.len() == 2) {
+                    let [n, d] = [0, 1].map(|i| c.args.get(i).map(int_literal));
+                    let (Some(Ok(n)), Some(Ok(d)), 2) = (n, d, c.args.len()) else {
+                        return err_on(c, "`Real::constant` is read with two integer literals, `constant(n, d)` = n/d");
+                    };
+                    let v = Rational::new(i64::from(n), i64::from(d))
+                        .ok_or_else(|| syn::Error::new(c.span(), "`constant(n, 0)` divides by zero"))?;
+                    exact_binary(&v, self.mantissa, c.span(), &c.to_token_stream().to_string())?;
+                    return Ok(Expr { kind: Kind::Num(v), span });
+                }
                 let ctor = match segs.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
                     ["vec3" | "dvec3"] => Some((Ctor::Vec3, 3)),
                     [t, "new"] if matches!(*t, "Vec3" | "DVec3" | "Vec3A") => Some((Ctor::Vec3, 3)),
