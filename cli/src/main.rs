@@ -358,7 +358,8 @@ fn check(
             format!("{shown}:{}:{}: {e}", s.line, s.column + 1)
         };
         let parsed = syn::parse_file(&text).map_err(|e| at(&e))?;
-        let f = versor_engine::rustcheck::find_function(&parsed, &function).map_err(|m| format!("{shown}: {m}"))?;
+        let f = versor_engine::rustcheck::find_function(&parsed, &function)
+            .map_err(|m| format!("{shown}: {m}"))?;
         let args: proc_macro2::TokenStream = args.parse().map_err(|e| format!("{e}"))?;
         let cwd = std::env::current_dir().ok();
         versor_engine::rustcheck::check(args, &f, &bound, cwd.as_deref()).map(|(p, _)| p).map_err(|e| {

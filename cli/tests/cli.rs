@@ -205,3 +205,41 @@ fn doc_format_html_writes_a_page_and_keeps_the_exit_status() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--format html"));
 }
+
+#[test]
+fn check_proves_refutes_and_locates_errors() {
+    let unit = ["--claim", "(A.38)", "--form", "unit"];
+    let run = |file: &str, f: &str, extra: &[&str]| {
+        let mut a = vec!["check", file, "--fn", f];
+        a.extend_from_slice(extra);
+        versor(&a)
+    };
+    let ok = run("tests/ui/pass/verify.rs", "rotation", &unit);
+    assert_eq!(ok.status.code(), Some(0), "{}", stdout(&ok));
+    assert!(stdout(&ok).starts_with("proved: `rotation` computes (A.38)"), "{}", stdout(&ok));
+    // The same function promises more in the homogeneous form, and is refuted there.
+    let hom = run("tests/ui/pass/verify.rs", "rotation", &["--claim", "(A.38)"]);
+    assert_eq!(hom.status.code(), Some(1));
+    assert!(stdout(&hom).contains("counterexample: q0 = "), "{}", stdout(&hom));
+    let bad =
+        run("tests/ui/fail/verify/refuted.rs", "rotation", &[&unit[..], &["--format", "json"]].concat());
+    assert_eq!(bad.status.code(), Some(1));
+    let j: serde_json::Value = serde_json::from_str(&stdout(&bad)).unwrap();
+    assert_eq!(j["verdict"], "refuted");
+    assert_eq!(j["refutation"]["entry"], "entry (1,2)");
+    assert_ne!(j["refutation"]["function_value"], j["refutation"]["claim_value"]);
+    // A loop is an error at its line and column, exit 2.
+    let e = run("tests/ui/fail/verify/unsupported.rs", "rotation", &unit);
+    assert_eq!(e.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&e.stderr);
+    assert!(err.contains("unsupported.rs:5:5: this statement is not read by the checker (a loop)"), "{err}");
+    let missing = run("tests/ui/pass/verify.rs", "nope", &unit);
+    assert_eq!(missing.status.code(), Some(2));
+    // Vector rotation, from a shipped derivation.
+    let v = run(
+        "tests/ui/pass/verify.rs",
+        "rotate",
+        &["--derivation", "versor:rotate-vector", "--claim", "(RV.2)", "--format", "json"],
+    );
+    assert_eq!(v.status.code(), Some(0), "{}", stdout(&v));
+}

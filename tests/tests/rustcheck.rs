@@ -97,7 +97,15 @@ const ENTRIES: [&str; 9] = [
 fn body(entries: &[String]) -> String {
     format!(
         "fn rot(q: [f64; 4]) -> [[f64; 3]; 3] {{ [[{}, {}, {}], [{}, {}, {}], [{}, {}, {}]] }}",
-        entries[0], entries[1], entries[2], entries[3], entries[4], entries[5], entries[6], entries[7], entries[8]
+        entries[0],
+        entries[1],
+        entries[2],
+        entries[3],
+        entries[4],
+        entries[5],
+        entries[6],
+        entries[7],
+        entries[8]
     )
 }
 
@@ -219,7 +227,10 @@ fn every_single_token_mutation_of_a_rotation_body_is_refused_or_equivalent() {
                         // Accepted: it must agree with the original at unit quaternions.
                         for q in &points {
                             let (a, b) = (eval(&m, *q), eval(ENTRIES[k], *q));
-                            assert!((a - b).abs() < 1e-12, "accepted non-equivalent mutant of entry {k}: {m} ({a} vs {b})");
+                            assert!(
+                                (a - b).abs() < 1e-12,
+                                "accepted non-equivalent mutant of entry {k}: {m} ({a} vs {b})"
+                            );
                         }
                         equivalent += 1;
                     }
@@ -245,9 +256,10 @@ fn glam_dir() -> Option<std::path::PathBuf> {
         .output()
         .ok()?;
     let meta: serde_json::Value = serde_json::from_slice(&out.stdout).ok()?;
-    let pkg = meta["packages"].as_array()?.iter().find(|p| {
-        p["name"] == "glam" && p["version"].as_str().is_some_and(|v| v.starts_with("0.34."))
-    })?;
+    let pkg = meta["packages"]
+        .as_array()?
+        .iter()
+        .find(|p| p["name"] == "glam" && p["version"].as_str().is_some_and(|v| v.starts_with("0.34.")))?;
     let manifest = std::path::PathBuf::from(pkg["manifest_path"].as_str()?);
     Some(manifest.parent()?.to_path_buf())
 }
@@ -265,7 +277,8 @@ fn glam_from_quat_is_the_unit_form_and_mul_vec3_the_homogeneous_form() {
     for (rel, ty) in [("src/f32/mat3.rs", "Mat3"), ("src/f64/dmat3.rs", "DMat3")] {
         let file = read(rel);
         let name = format!("{ty}::from_quat");
-        let unit = check_named(r#"claim = "(A.38)", form = "unit""#, &file, &name, &[("rotation", "q")]).unwrap();
+        let unit =
+            check_named(r#"claim = "(A.38)", form = "unit""#, &file, &name, &[("rotation", "q")]).unwrap();
         assert!(unit.proved(), "{rel}: {}", unit.text());
         assert_eq!(unit.hypotheses, vec!["A.4".to_string()]);
         assert_eq!(unit.skipped.len(), 1, "the glam_assert");

@@ -239,7 +239,10 @@ impl Context {
                 if segs.last().is_some_and(|s| s == "constant") && (p.qself.is_some() || segs.len() == 2) {
                     let [n, d] = [0, 1].map(|i| c.args.get(i).map(int_literal));
                     let (Some(Ok(n)), Some(Ok(d)), 2) = (n, d, c.args.len()) else {
-                        return err_on(c, "`Real::constant` is read with two integer literals, `constant(n, d)` = n/d");
+                        return err_on(
+                            c,
+                            "`Real::constant` is read with two integer literals, `constant(n, d)` = n/d",
+                        );
                     };
                     let v = Rational::new(i64::from(n), i64::from(d))
                         .ok_or_else(|| syn::Error::new(c.span(), "`constant(n, 0)` divides by zero"))?;
@@ -471,7 +474,7 @@ fn exact_binary(v: &Rational, bits: u32, span: Span, written: &str) -> R<()> {
     let why = if d_pow2 {
         format!("it needs {odd_bits} significant bits, more than the {bits} of the float type")
     } else {
-        format!("{v} is not a binary fraction (its denominator is not a power of two)")
+        format!("{v} is not a binary fraction: its denominator is not a power of two")
     };
     err(
         span,
