@@ -377,7 +377,7 @@ pub fn check(
             }
         };
         let pname =
-            binds.iter().find(|(p, _)| *p == ident.to_string()).map_or(ident.to_string(), |(_, o)| o.clone());
+            binds.iter().find(|(p, _)| ident == p.as_str()).map_or(ident.to_string(), |(_, o)| o.clone());
         let glam = glam_type(&ty, f.self_ty);
         let ptype = match glam {
             Some((Ctor::Quat, m)) => {
@@ -431,7 +431,7 @@ pub fn check(
             ),
             (_, ParamType::Array(_)) => Val::Array(input.vars.iter().map(|v| Val::S(poly(v))).collect()),
         };
-        if params.iter().any(|(n, _)| *n == ident.to_string()) {
+        if params.iter().any(|(n, _)| ident == n.as_str()) {
             return Err(errs.on(&ident, format!("`{ident}` is a parameter twice")));
         }
         params.push((ident.to_string(), val));

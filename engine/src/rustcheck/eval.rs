@@ -90,7 +90,7 @@ impl Evaluator {
             let mut next = Vec::new();
             for s in &states {
                 for (mut s2, v) in self.expr(s, &l.init)? {
-                    bind(&mut s2.env, &l.pat, v, l.init.span)?;
+                    bind(&mut s2.env, &l.pat, v)?;
                     next.push(s2);
                 }
             }
@@ -438,7 +438,7 @@ fn check_paths(n: usize, span: Span) -> R<()> {
 }
 
 /// Binds a pattern to a value (`let (a, b) = …`, `let [x, y, z] = …`).
-fn bind(env: &mut Vec<(String, Val)>, p: &Pat, v: Val, span: Span) -> R<()> {
+fn bind(env: &mut Vec<(String, Val)>, p: &Pat, v: Val) -> R<()> {
     match (p, v) {
         (Pat::Wild, _) => Ok(()),
         (Pat::Name(n), v) => {
@@ -450,7 +450,7 @@ fn bind(env: &mut Vec<(String, Val)>, p: &Pat, v: Val, span: Span) -> R<()> {
                 return err(*s, format!("this pattern has {} elements, the value {}", ps.len(), vs.len()));
             }
             for (p, v) in ps.iter().zip(vs) {
-                bind(env, p, v, span)?;
+                bind(env, p, v)?;
             }
             Ok(())
         }
