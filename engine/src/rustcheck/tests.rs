@@ -128,3 +128,68 @@ fn exact_binary_literals_are_read() {
     }";
     assert!(run(HOMOGENEOUS, src).unwrap().proved());
 }
+
+#[test]
+fn hostile_bodies_hit_named_limits_not_the_machine() {
+    // Nesting beyond `max_nesting`.
+    let deep = format!("fn r(q: [f64; 4]) -> f64 {{ {}q[0]{} }}", "(".repeat(140), ")".repeat(140));
+    let e = run(UNIT, &deep).unwrap_err();
+    assert!(e.contains("max_nesting"), "{e}");
+    // Degree blow-up by repeated squaring: the degree bound, before the product is expanded.
+    let mut body = String::from("let a0 = q[0] + q[1] + q[2] + q[3];");
+    for i in 1..12 {
+        body.push_str(&format!(" let a{i} = a{} * a{};", i - 1, i - 1));
+    }
+    let src = format!("fn r(q: [f64; 4]) -> [[f64; 3]; 3] {{ {body} [[a11; 3]; 3] }}");
+    let e = run(UNIT, &src.replace("[[a11; 3]; 3]", "[[a11, a11, a11], [a11, a11, a11], [a11, a11, a11]]")).unwrap_err();
+    assert!(e.contains("max_degree") || e.contains("max_terms"), "{e}");
+    // A large exponent is refused by `max_exponent`.
+    let e = run(UNIT, "fn r(q: [f64; 4]) -> f64 { q[0].powi(100000) }").unwrap_err();
+    assert!(e.contains("max_exponent"), "{e}");
+    // Seven `if`s in a row make 128 paths: more than are checked.
+    let mut body = String::new();
+    for i in 0..7 {
+        body.push_str(&format!(" let b{i} = if q[0] < q[1] {{ q[2] }} else {{ q[3] }};"));
+    }
+    let src = format!("fn r(q: [f64; 4]) -> [[f64; 3]; 3] {{ {body} [[b0, b1, b2], [b3, b4, b5], [b6, b0, b1]] }}");
+    let e = run(UNIT, &src).unwrap_err();
+    assert!(e.contains("paths"), "{e}");
+    // A literal longer than `max_number_digits`.
+    let e = run(UNIT, &format!("fn r(q: [f64; 4]) -> f64 {{ {}.0 }}", "1".repeat(100))).unwrap_err();
+    assert!(e.contains("max_number_digits"), "{e}");
+}
+
+#[test]
+fn a_branch_defined_nowhere_is_an_error_and_branch_divisors_are_stated() {
+    // Each branch divides by something different; both are the homogeneous matrix.
+    let src = "fn rot(q: [f64; 4]) -> [[f64; 3]; 3] {
+        let [a, b, c, d] = q;
+        let t = if a > b { (2.0 * a) / a } else { (b + b) / b };
+        [
+            [a * a + b * b - c * c - d * d, t * (b * c - a * d), t * (a * c + b * d)],
+            [t * (b * c + a * d), a * a - b * b + c * c - d * d, t * (c * d - a * b)],
+            [t * (b * d - a * c), t * (a * b + c * d), a * a - b * b - c * c + d * d],
+        ]
+    }";
+    let p = run(HOMOGENEOUS, src).unwrap();
+    assert!(p.proved(), "{}", p.text());
+    assert!(p.side_conditions.contains(&"q0 ≠ 0".to_string()), "{:?}", p.side_conditions);
+    assert!(p.side_conditions.contains(&"q1 ≠ 0".to_string()), "{:?}", p.side_conditions);
+    // In the unit form, a branch dividing by |q|² − 1 is defined at no unit quaternion.
+    let nowhere = ROT_UNIT.replace(
+        "let [w, x, y, z] = q;",
+        "let [w, x, y, z] = q; let k = if w > x { 1.0 } else { 1.0 / (w * w + x * x + y * y + z * z - 1.0) };",
+    )
+    .replace("[1.0 - (y * y2", "[k - (y * y2");
+    let e = run(UNIT, &nowhere).unwrap_err();
+    assert!(e.contains("path 2 of 2") && e.contains("defined at no real input"), "{e}");
+}
+
+#[test]
+fn forms_keep_the_kernel_contract() {
+    // (A.10) holds only under hypotheses other than the unit norm: refused as for a kernel.
+    let e = run(r#"claim = "(A.38)", form = "pivot""#, ROT_UNIT).unwrap_err();
+    assert!(e.contains("branches") || e.contains("verify"), "{e}");
+    let e = run(r#"claim = "(A.38)", layout = "column-major""#, ROT_UNIT).unwrap_err();
+    assert!(e.contains("layout"), "{e}");
+}
