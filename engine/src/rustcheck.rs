@@ -186,6 +186,9 @@ pub struct Function<'a> {
     pub sig: &'a syn::Signature,
     pub block: &'a syn::Block,
     pub self_ty: Option<&'a syn::Type>,
+    /// The functions its calls may name: for `versor check`, the file's free functions and the
+    /// kernels it declares (generated as the macro generates them); none in the macro.
+    pub callees: Vec<syn::ItemFn>,
 }
 
 /// The macro entry point: the function unchanged when the proof holds, else a compile error on
@@ -200,7 +203,7 @@ pub fn expand(args: TokenStream, item: TokenStream) -> TokenStream {
             return quote!(#err #item);
         }
     };
-    let f = Function { sig: &func.sig, block: &func.block, self_ty: None };
+    let f = Function { sig: &func.sig, block: &func.block, self_ty: None, callees: Vec::new() };
     let (err, track) = match check(args, &f, &[], base.as_deref()) {
         Ok((p, track)) => match &p.outcome {
             Outcome::Proved => (None, track),
@@ -250,7 +253,7 @@ pub fn find_function<'a>(file: &'a syn::File, name: &str) -> Result<Function<'a>
         for it in items {
             match it {
                 syn::Item::Fn(f) if ty_name.is_none() && f.sig.ident == fn_name => {
-                    out.push(Function { sig: &f.sig, block: &f.block, self_ty: None })
+                    out.push(Function { sig: &f.sig, block: &f.block, self_ty: None, callees: Vec::new() })
                 }
                 syn::Item::Mod(m) => {
                     if let Some((_, items)) = &m.content {
@@ -272,6 +275,7 @@ pub fn find_function<'a>(file: &'a syn::File, name: &str) -> Result<Function<'a>
                                     sig: &f.sig,
                                     block: &f.block,
                                     self_ty: Some(&i.self_ty),
+                                    callees: Vec::new(),
                                 });
                             }
                         }
@@ -283,12 +287,51 @@ pub fn find_function<'a>(file: &'a syn::File, name: &str) -> Result<Function<'a>
     }
     walk(&file.items, ty_name, fn_name, &mut found);
     match found.len() {
-        1 => Ok(found.pop().expect("one")),
+        1 => {
+            let mut f = found.pop().expect("one");
+            f.callees = callees(file);
+            Ok(f)
+        }
         0 => Err(format!("no function `{name}` with a body in this file")),
         n => Err(format!(
             "{n} functions are named `{name}` in this file: write `Type::{fn_name}` for a method"
         )),
     }
+}
+
+/// The free functions of a file with bodies, and its `#[kernel]` declarations generated as the
+/// macro generates them (a declaration that does not generate is left out: calling it is then
+/// an error on the call).
+fn callees(file: &syn::File) -> Vec<syn::ItemFn> {
+    let mut out = Vec::new();
+    for it in &file.items {
+        match it {
+            syn::Item::Fn(f) => out.push(f.clone()),
+            other => {
+                let Ok(mut decl) = syn::parse2::<syn::ForeignItemFn>(other.to_token_stream()) else {
+                    continue;
+                };
+                let Some(pos) = decl
+                    .attrs
+                    .iter()
+                    .position(|a| a.path().segments.last().is_some_and(|s| s.ident == "kernel"))
+                else {
+                    continue;
+                };
+                let attr = decl.attrs.remove(pos);
+                let args = match &attr.meta {
+                    syn::Meta::List(l) => l.tokens.clone(),
+                    _ => TokenStream::new(),
+                };
+                if let Ok(k) = crate::kernel::generate(args, decl.to_token_stream(), None) {
+                    if let Ok(f) = syn::parse2::<syn::ItemFn>(k.item) {
+                        out.push(f);
+                    }
+                }
+            }
+        }
+    }
+    out
 }
 
 /// glam types a parameter may have, and how they bind: a quaternion's `x, y, z, w` are the
@@ -464,6 +507,8 @@ pub fn check(
         max_nesting: limits.max_nesting,
         max_digits: limits.max_number_digits,
         skipped: Vec::new(),
+        callees: &f.callees,
+        stack: vec![sig.ident.to_string()],
     };
     let body = cx.block(f.block, 0).map_err(|e| KernelError { error: e, track: source.track.clone() })?;
     let ev = eval::Evaluator { bounds: limits.bounds(), max_exponent: limits.max_exponent };

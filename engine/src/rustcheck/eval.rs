@@ -158,13 +158,32 @@ impl Evaluator {
                 Ok(out)
             }
             Kind::Block(b) => self.block(st, b),
+            Kind::Call(pats, body, args) => {
+                let refs: Vec<&Expr> = args.iter().collect();
+                let mut out = Vec::new();
+                for (s, vals) in self.operands(st, &refs, span)? {
+                    // The callee sees its parameters only; the caller keeps its names and gains
+                    // the callee's divisors.
+                    let mut inner = State { env: Vec::new(), divisors: s.divisors.clone() };
+                    for (p, v) in pats.iter().zip(vals) {
+                        bind(&mut inner.env, p, v)?;
+                    }
+                    for (done, v) in self.block(&inner, body)? {
+                        out.push((State { env: s.env.clone(), divisors: done.divisors }, v));
+                    }
+                    check_paths(out.len(), span)?;
+                }
+                Ok(out)
+            }
             _ => {
                 let children: Vec<&Expr> = match &e.kind {
                     Kind::Bin(_, a, b) => vec![a, b],
                     Kind::Neg(a) | Kind::Index(a, _) | Kind::Field(a, _) | Kind::Powi(a, _) => vec![a],
                     Kind::Tuple(v) | Kind::Array(v) | Kind::Ctor(_, v) => v.iter().collect(),
                     Kind::Method(r, _, args) => std::iter::once(&**r).chain(args.iter()).collect(),
-                    Kind::Num(_) | Kind::Var(_) | Kind::If(..) | Kind::Block(_) => unreachable!(),
+                    Kind::Num(_) | Kind::Var(_) | Kind::If(..) | Kind::Block(_) | Kind::Call(..) => {
+                        unreachable!()
+                    }
                 };
                 let mut out = Vec::new();
                 for (mut s, vals) in self.operands(st, &children, span)? {
@@ -277,7 +296,7 @@ impl Evaluator {
                     ),
                 }
             }
-            Kind::Num(_) | Kind::Var(_) | Kind::If(..) | Kind::Block(_) => unreachable!(),
+            Kind::Num(_) | Kind::Var(_) | Kind::If(..) | Kind::Block(_) | Kind::Call(..) => unreachable!(),
         }
     }
 

@@ -80,4 +80,7 @@ pub(crate) enum Kind {
     /// the branch taken is not decided: every branch is checked), then both blocks.
     If(Vec<Expr>, Box<Block>, Box<Block>),
     Block(Box<Block>),
+    /// A call of a function of the same file (`versor check`), read from its body: its
+    /// parameters' patterns, its body and the arguments. It sees only its parameters.
+    Call(Vec<Pat>, Box<Block>, Vec<Expr>),
 }

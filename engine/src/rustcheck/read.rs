@@ -22,7 +22,7 @@ pub const ASSERTIONS: &[&str] = &[
 ];
 
 /// What the reader needs to know about the function.
-pub(crate) struct Context {
+pub(crate) struct Context<'a> {
     /// Significand bits of the element type (24 for f32, 53 for f64 and generic types): a float
     /// literal must be an exact binary fraction with at most this many.
     pub mantissa: u32,
@@ -32,6 +32,11 @@ pub(crate) struct Context {
     pub max_digits: usize,
     /// Assertions skipped, as written.
     pub skipped: Vec<String>,
+    /// Functions a call may name (the file's, for `versor check`; none in the macro, which sees
+    /// only its own item).
+    pub callees: &'a [syn::ItemFn],
+    /// The calls being read, innermost last: recursion is refused.
+    pub stack: Vec<String>,
 }
 
 type R<T> = Result<T, syn::Error>;
@@ -44,7 +49,7 @@ fn err_on<T>(t: &dyn ToTokens, msg: impl Into<String>) -> R<T> {
     Err(syn::Error::new_spanned(t.to_token_stream(), msg.into()))
 }
 
-impl Context {
+impl Context<'_> {
     pub(crate) fn block(&mut self, b: &syn::Block, depth: usize) -> R<Block> {
         self.deep(b.span(), depth)?;
         let mut lets = Vec::new();
@@ -262,11 +267,16 @@ impl Context {
                     },
                     _ => None,
                 };
+                if let (None, Some(id)) = (ctor, p.path.get_ident()) {
+                    if let Some(callee) = self.callees.iter().find(|f| f.sig.ident == *id) {
+                        return self.call(c, callee, d);
+                    }
+                }
                 let Some((ctor, n)) = ctor else {
                     return err_on(
                         &c.func,
                         format!(
-                            "the call `{}(…)` is not read by the checker: it reads the glam constructors `Vec3::new`, `Quat::from_xyzw` and `Mat3::from_cols` (and `Self::…` in their impls), not other functions",
+                            "the call `{}(…)` is not read by the checker: it reads the glam constructors `Vec3::new`, `Quat::from_xyzw` and `Mat3::from_cols` (and `Self::…` in their impls), and with `versor check` the functions of the same file (and the kernels it declares), not other functions",
                             p.to_token_stream().to_string().replace(' ', "")
                         ),
                     );
@@ -302,6 +312,32 @@ impl Context {
             }
         };
         Ok(Expr { kind, span })
+    }
+
+    /// A call of a function of the file: read from its body, with its parameters as patterns.
+    fn call(&mut self, c: &syn::ExprCall, callee: &syn::ItemFn, d: usize) -> R<Expr> {
+        let name = callee.sig.ident.to_string();
+        if self.stack.contains(&name) {
+            return err_on(
+                c,
+                format!("`{name}` calls itself (through {}): recursion is not read", self.stack.join(" → ")),
+            );
+        }
+        if c.args.len() != callee.sig.inputs.len() {
+            return err_on(c, format!("`{name}` takes {} arguments", callee.sig.inputs.len()));
+        }
+        let mut pats = Vec::new();
+        for a in &callee.sig.inputs {
+            match a {
+                syn::FnArg::Typed(pt) => pats.push(self.pat(&pt.pat, d)?),
+                syn::FnArg::Receiver(r) => return err_on(r, "a called function must take no `self`"),
+            }
+        }
+        let args = c.args.iter().map(|x| self.expr(x, d)).collect::<R<Vec<_>>>()?;
+        self.stack.push(name);
+        let body = self.block(&callee.block, d);
+        self.stack.pop();
+        Ok(Expr { kind: Kind::Call(pats, Box::new(body?), args), span: c.span() })
     }
 
     fn method(&mut self, m: &syn::ExprMethodCall, d: usize) -> R<Kind> {

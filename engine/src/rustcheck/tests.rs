@@ -2,7 +2,7 @@ use super::*;
 
 fn run(args: &str, src: &str) -> Result<Proof, String> {
     let f: syn::ItemFn = syn::parse_str(src).map_err(|e| e.to_string())?;
-    let func = Function { sig: &f.sig, block: &f.block, self_ty: None };
+    let func = Function { sig: &f.sig, block: &f.block, self_ty: None, callees: Vec::new() };
     check(args.parse().unwrap(), &func, &[], None).map(|(p, _)| p).map_err(|e| e.error.to_string())
 }
 
@@ -141,7 +141,8 @@ fn hostile_bodies_hit_named_limits_not_the_machine() {
         body.push_str(&format!(" let a{i} = a{} * a{};", i - 1, i - 1));
     }
     let src = format!("fn r(q: [f64; 4]) -> [[f64; 3]; 3] {{ {body} [[a11; 3]; 3] }}");
-    let e = run(UNIT, &src.replace("[[a11; 3]; 3]", "[[a11, a11, a11], [a11, a11, a11], [a11, a11, a11]]")).unwrap_err();
+    let e = run(UNIT, &src.replace("[[a11; 3]; 3]", "[[a11, a11, a11], [a11, a11, a11], [a11, a11, a11]]"))
+        .unwrap_err();
     assert!(e.contains("max_degree") || e.contains("max_terms"), "{e}");
     // A large exponent is refused by `max_exponent`.
     let e = run(UNIT, "fn r(q: [f64; 4]) -> f64 { q[0].powi(100000) }").unwrap_err();
@@ -151,7 +152,8 @@ fn hostile_bodies_hit_named_limits_not_the_machine() {
     for i in 0..7 {
         body.push_str(&format!(" let b{i} = if q[0] < q[1] {{ q[2] }} else {{ q[3] }};"));
     }
-    let src = format!("fn r(q: [f64; 4]) -> [[f64; 3]; 3] {{ {body} [[b0, b1, b2], [b3, b4, b5], [b6, b0, b1]] }}");
+    let src =
+        format!("fn r(q: [f64; 4]) -> [[f64; 3]; 3] {{ {body} [[b0, b1, b2], [b3, b4, b5], [b6, b0, b1]] }}");
     let e = run(UNIT, &src).unwrap_err();
     assert!(e.contains("paths"), "{e}");
     // A literal longer than `max_number_digits`.
@@ -192,4 +194,41 @@ fn forms_keep_the_kernel_contract() {
     assert!(e.contains("branches") || e.contains("verify"), "{e}");
     let e = run(r#"claim = "(A.38)", layout = "column-major""#, ROT_UNIT).unwrap_err();
     assert!(e.contains("layout"), "{e}");
+}
+
+fn run_in_file(args: &str, src: &str, name: &str) -> Result<Proof, String> {
+    let file = syn::parse_file(src).map_err(|e| e.to_string())?;
+    let f = find_function(&file, name)?;
+    check(args.parse().unwrap(), &f, &[], None).map(|(p, _)| p).map_err(|e| e.error.to_string())
+}
+
+#[test]
+fn calls_of_the_files_functions_and_kernels_are_read_from_their_bodies() {
+    let src = format!(
+        "{ROT_UNIT}
+        fn twice(a: f64) -> f64 {{ a + a }}
+        fn halved(q: [f64; 4]) -> [[f64; 3]; 3] {{
+            let [[a, b, c], [d, e, f], [g, h, i]] = rot(q);
+            let _ = twice(a);
+            [[a, b, c], [d, e, f], [g, h, i]]
+        }}
+        #[versor::kernel(claim = \"(A.38)\", form = \"unit\")]
+        fn generated(q: [f64; 4]) -> [[f64; 3]; 3];
+        fn via_kernel(q: [f64; 4]) -> [[f64; 3]; 3] {{ generated(q) }}
+        fn wrong(q: [f64; 4]) -> [[f64; 3]; 3] {{
+            let m = rot(q);
+            [[twice(m[0][0]), m[0][1], m[0][2]], m[1], m[2]]
+        }}
+        fn looping(q: [f64; 4]) -> [[f64; 3]; 3] {{ looping(q) }}"
+    );
+    assert!(run_in_file(UNIT, &src, "halved").unwrap().proved());
+    assert!(run_in_file(UNIT, &src, "via_kernel").unwrap().proved());
+    let p = run_in_file(UNIT, &src, "wrong").unwrap();
+    let Outcome::Refuted(r) = &p.outcome else { panic!("{}", p.text()) };
+    assert_eq!(r.entry, "entry (1,1)");
+    let e = run_in_file(UNIT, &src, "looping").unwrap_err();
+    assert!(e.contains("recursion"), "{e}");
+    // The macro sees only its own item: a call is an error there.
+    let e = run(UNIT, "fn r(q: [f64; 4]) -> [[f64; 3]; 3] { rot(q) }").unwrap_err();
+    assert!(e.contains("the call `rot(…)` is not read"), "{e}");
 }
