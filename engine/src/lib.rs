@@ -78,3 +78,4 @@ pub mod codegen;
 #[doc(hidden)]
 pub mod fuzzing;
 pub mod kernel;
+pub mod rustcheck;
