@@ -604,9 +604,7 @@ impl Checker {
     ) -> Verdict {
         let basis = match self.real_basis(Key::Mask(all)) {
             Ok(b) => b,
-            Err(e) => {
-                return Verdict::Undecided(format!("Gröbner basis budget exceeded ({} steps)", e.steps));
-            }
+            Err(e) => return Verdict::Undecided(self.budget_message(&e)),
         };
         let reduced: Vec<Poly> = residuals.iter().map(|r| basis.basis.reduce(r)).collect();
         // Sample on the hypotheses as written: their simple shapes (a vanishing variable, a sum of
@@ -664,9 +662,18 @@ impl Checker {
                 ),
                 None => String::new(),
             };
+            // The search may have stopped because the file's allowance ran out: say so.
+            let allowance = if crate::work::exhausted() {
+                format!(
+                    "; the search stopped when the work of the whole file reached its limit `max_file_work`: {}",
+                    crate::limits::Limits::how_to_raise("max_file_work")
+                )
+            } else {
+                String::new()
+            };
             return Verdict::Undecided(format!(
                 "{} does not reduce to zero modulo the hypotheses in force, but no rational point \
-                 was found where they hold, no divisor vanishes and the two sides differ{certificate}",
+                 was found where they hold, no divisor vanishes and the two sides differ{certificate}{allowance}",
                 lhs.shape.entry_name(first)
             ));
         };
@@ -975,6 +982,18 @@ mod tests {
             (rat(&f.lhs_value), rat(&f.rhs_value)),
             (Rational::new(3, 1).unwrap(), Rational::new(4, 1).unwrap())
         );
+    }
+
+    #[test]
+    fn an_exhausted_file_allowance_is_named_in_the_verdict() {
+        // With the file's allowance used up, nothing is decided, and the verdict says which
+        // limit stopped it (never a bare "budget exceeded").
+        let _scope = crate::work::FileScope::new(0);
+        let mut ch = circle_and_axis();
+        let Verdict::Undecided(why) = verdict(&mut ch, v(0), c(1)) else {
+            panic!("decided with no allowance")
+        };
+        assert!(why.contains("`max_file_work`") && why.contains("--limit"), "{why}");
     }
 
     #[test]
