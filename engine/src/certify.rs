@@ -222,6 +222,13 @@ pub fn certify(r: &mut Replay) {
     // claim again, and a file of many costly claims must not buy unbounded work through it.
     let allowance = r.limits().max_file_work;
     let _work = crate::work::FileScope::new(allowance);
+    let out_of_allowance = || {
+        Verdict::Undecided(Limits::exceeded_message(
+            "max_file_work",
+            "the independent re-check of the whole file",
+            allowance,
+        ))
+    };
     for i in 0..r.items.len() {
         for k in 0..r.items[i].links.len() {
             let link = &r.items[i].links[k];
@@ -241,11 +248,7 @@ pub fn certify(r: &mut Replay) {
                 };
                 if crate::work::exhausted() {
                     certs.push(None);
-                    new_verdicts.push(Verdict::Undecided(Limits::exceeded_message(
-                        "max_file_work",
-                        "the independent re-check of the whole file",
-                        allowance,
-                    )));
+                    new_verdicts.push(out_of_allowance());
                     continue;
                 }
                 let picks = link.picks.get(n).cloned().unwrap_or_default();
@@ -257,11 +260,7 @@ pub fn certify(r: &mut Replay) {
                     // Out of allowance part-way: not a disagreement, a limit.
                     Err(_) if crate::work::exhausted() => {
                         certs.push(None);
-                        new_verdicts.push(Verdict::Undecided(Limits::exceeded_message(
-                            "max_file_work",
-                            "the independent re-check of the whole file",
-                            allowance,
-                        )));
+                        new_verdicts.push(out_of_allowance());
                     }
                     Err(why) => {
                         let span = link.lhs_span.to(link.rhs_span);

@@ -710,13 +710,12 @@ impl Checker {
     }
 }
 
-pub use crate::names::show;
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::algebra::PolyStyle;
     use crate::algebra::Rational;
+    use crate::names::show;
     use crate::value::Shape;
 
     /// The rational value of a reported coordinate (these tests' hypotheses have rational points).

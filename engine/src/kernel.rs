@@ -370,26 +370,24 @@ pub fn kernels_in(
 /// without the `#[kernel]` attribute), as the macro receives them.
 pub fn declared_kernels(source: &str) -> Result<Vec<(String, TokenStream, TokenStream)>, syn::Error> {
     let file = syn::parse_file(source)?;
-    let mut out = Vec::new();
-    for item in file.items {
-        let tokens = match item {
-            syn::Item::Verbatim(t) => t,
-            other => other.into_token_stream(),
-        };
-        let Ok(mut f) = syn::parse2::<syn::ForeignItemFn>(tokens) else { continue };
-        let Some(pos) =
-            f.attrs.iter().position(|a| a.path().segments.last().is_some_and(|s| s.ident == "kernel"))
-        else {
-            continue;
-        };
-        let attr = f.attrs.remove(pos);
-        let args = match &attr.meta {
-            syn::Meta::List(l) => l.tokens.clone(),
-            _ => TokenStream::new(),
-        };
-        out.push((f.sig.ident.to_string(), args, f.into_token_stream()));
-    }
-    Ok(out)
+    Ok(file.items.iter().filter_map(kernel_declaration).collect())
+}
+
+/// One item as a kernel declaration: (function name, macro arguments, the item without the
+/// `#[kernel]` attribute), or `None` when it is not one.
+pub(crate) fn kernel_declaration(item: &syn::Item) -> Option<(String, TokenStream, TokenStream)> {
+    let tokens = match item {
+        syn::Item::Verbatim(t) => t.clone(),
+        other => other.into_token_stream(),
+    };
+    let mut f = syn::parse2::<syn::ForeignItemFn>(tokens).ok()?;
+    let pos = f.attrs.iter().position(|a| a.path().segments.last().is_some_and(|s| s.ident == "kernel"))?;
+    let attr = f.attrs.remove(pos);
+    let args = match &attr.meta {
+        syn::Meta::List(l) => l.tokens.clone(),
+        _ => TokenStream::new(),
+    };
+    Some((f.sig.ident.to_string(), args, f.into_token_stream()))
 }
 
 /// A generated item as formatted Rust (prettyplease), as `versor emit` prints it.

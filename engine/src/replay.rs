@@ -861,7 +861,7 @@ impl<'s> Replayer<'s> {
                 );
             }
             Consistency::NoRealPoint(p) => {
-                let shown = crate::check::show(&p, crate::algebra::PolyStyle::Unicode, &self.env.vars);
+                let shown = crate::names::show(&p, crate::algebra::PolyStyle::Unicode, &self.env.vars);
                 let msg = format!("the hypotheses {} have no real point", labels);
                 self.diags.push(
                     Diagnostic::error("hypothesis", stmt.span, msg)
@@ -1419,5 +1419,3 @@ fn broken_definitions(source: &str, diags: &[Diagnostic]) -> Vec<String> {
     }
     out
 }
-
-pub use crate::names::show_point;

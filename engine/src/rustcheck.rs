@@ -21,10 +21,11 @@ use quote::{ToTokens, quote};
 use syn::spanned::Spanned;
 
 use crate::algebra::{Poly, PolyStyle, Var};
-use crate::check::{Checker, Verdict, show};
+use crate::check::{Checker, Verdict};
 use crate::kernel::args::{self, Form};
 use crate::kernel::signature::{self, ParamType};
 use crate::kernel::{Errs, KernelError, claim, form, load};
+use crate::names::show;
 use crate::replay::Replay;
 use crate::value::{Shape, Value};
 
@@ -308,22 +309,8 @@ fn callees(file: &syn::File) -> Vec<syn::ItemFn> {
         match it {
             syn::Item::Fn(f) => out.push(f.clone()),
             other => {
-                let Ok(mut decl) = syn::parse2::<syn::ForeignItemFn>(other.to_token_stream()) else {
-                    continue;
-                };
-                let Some(pos) = decl
-                    .attrs
-                    .iter()
-                    .position(|a| a.path().segments.last().is_some_and(|s| s.ident == "kernel"))
-                else {
-                    continue;
-                };
-                let attr = decl.attrs.remove(pos);
-                let args = match &attr.meta {
-                    syn::Meta::List(l) => l.tokens.clone(),
-                    _ => TokenStream::new(),
-                };
-                if let Ok(k) = crate::kernel::generate(args, decl.to_token_stream(), None) {
+                let Some((_, args, decl)) = crate::kernel::kernel_declaration(other) else { continue };
+                if let Ok(k) = crate::kernel::generate(args, decl, None) {
                     if let Ok(f) = syn::parse2::<syn::ItemFn>(k.item) {
                         out.push(f);
                     }
@@ -595,7 +582,7 @@ fn compare(
                         paths: paths.len(),
                         entry: shape.entry_name(k),
                         difference: show(&f.residual, PolyStyle::Unicode, &r.vars),
-                        point: crate::replay::show_point(&f.point, &r.vars),
+                        point: crate::names::show_point(&f.point, &r.vars),
                         function_value: f.lhs_value.to_string(),
                         claim_value: f.rhs_value.to_string(),
                     })));

@@ -306,7 +306,7 @@ fn a_failure_names_the_entry_and_gives_an_exact_counterexample() {
     assert_eq!(f.entry, "entry (1,2)");
     // lhs − rhs = R12 − (2q0q3 + 2q1q2) = −4 q0 q3.
     assert_eq!(
-        versor_engine::check::show(&f.residual, versor_engine::algebra::PolyStyle::Ascii, &r.vars),
+        versor_engine::names::show(&f.residual, versor_engine::algebra::PolyStyle::Ascii, &r.vars),
         "-4*q0*q3"
     );
     assert!(!r.verified());

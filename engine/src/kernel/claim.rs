@@ -6,7 +6,8 @@ use std::rc::Rc;
 use super::suggest::did_you_mean;
 use super::{Errs, KernelError};
 use crate::algebra::PolyStyle;
-use crate::check::{Verdict, show};
+use crate::check::Verdict;
+use crate::names::show;
 use crate::replay::{ItemKind, Replay};
 use crate::report::verdict_word;
 use crate::value::Value;
@@ -82,7 +83,7 @@ pub(crate) fn find(r: &Replay, lit: &syn::LitStr, name: &str, errs: &Errs) -> Re
                 "{}: lhs − rhs = {}; counterexample {}",
                 f.entry,
                 show(&f.residual, PolyStyle::Unicode, &r.vars),
-                crate::replay::show_point(&f.point, &r.vars)
+                crate::names::show_point(&f.point, &r.vars)
             ),
             Verdict::Undecided(why) => why.clone(),
             _ => String::new(),

@@ -7,8 +7,9 @@ use serde_json::{Value as Json, json};
 
 use super::{item_hypotheses, item_verdict};
 use crate::algebra::PolyStyle;
-use crate::check::{Verdict, show};
+use crate::check::Verdict;
 use crate::diag::Diagnostic;
+use crate::names::show;
 use crate::replay::{Evidence, ItemKind, Replay};
 
 pub const SCHEMA_VERSION: u32 = 1;

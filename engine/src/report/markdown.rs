@@ -7,9 +7,10 @@
 use std::fmt::Write;
 
 use super::text::{evidence_line, squash};
-use super::{item_hypotheses, item_verdict, latex_name, paren_labels, verdict_word};
+use super::{item_hypotheses, item_verdict, paren_labels, verdict_word};
 use crate::algebra::PolyStyle;
-use crate::check::{Verdict, show};
+use crate::check::Verdict;
+use crate::names::{latex_name, show};
 use crate::replay::{Item, ItemKind, Replay};
 use crate::syntax::ast::{BinOp, Expr, ExprKind, Pattern, Stmt, StmtKind};
 

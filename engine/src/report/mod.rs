@@ -11,8 +11,8 @@ pub mod mathml;
 pub mod text;
 
 use crate::algebra::PolyStyle;
-use crate::check::{Verdict, show};
-pub use crate::names::latex_name;
+use crate::check::Verdict;
+use crate::names::show;
 use crate::replay::Replay;
 
 /// A name in Unicode as printed: `q0` → `q₀`, `x'1` → `x′₁`.
@@ -77,6 +77,7 @@ pub fn item_hypotheses(item: &crate::replay::Item) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::names::latex_name;
 
     #[test]
     fn names_render_in_each_style() {
