@@ -16,6 +16,7 @@ use crate::typed::{Id, Op, Program};
 use crate::value::Shape;
 
 mod chain;
+mod diff;
 pub mod entry;
 pub mod func;
 mod power;
@@ -48,6 +49,7 @@ pub const FUNCTIONS: &[(&str, usize, &str)] = &[
     ("trace", 1, "the trace of a matrix"),
     ("det", 1, "the determinant of a 3×3 matrix"),
     ("col", 1, "the 4-vector (q0, q1, q2, q3) of a quaternion, scalar first"),
+    ("jacobian", 2, "the Jacobian ∂f/∂q of f by the entries of a vector or quaternion q"),
 ];
 
 /// What a name stands for.
@@ -258,6 +260,7 @@ impl<'a> Lowering<'a> {
                 }
             }
             ExprKind::Index { base, index, index_span } => self.index(base, index, *index_span, span),
+            ExprKind::Diff { expr, wrt, notation } => self.diff(expr, wrt, *notation, span),
             ExprKind::Abs(_) => self.err(
                 "type",
                 span,

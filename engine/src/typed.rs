@@ -63,6 +63,10 @@ pub enum Op {
     Norm2(Id),
     Trace(Id),
     Det(Id),
+    /// The derivation `Σ cₖ ∂/∂vₖ` of a value, entry by entry (same shape): a partial derivative
+    /// by one variable (c = 1), or by an angle through its atoms. Jacobians are built from these
+    /// and [`Op::Component`] / [`Op::MakeMat`] when lowered.
+    Derive(Id, Vec<(Var, Poly)>),
     /// The matrix of the linear map `vars ↦ expr` (the coefficients of `expr` in `vars`).
     LinearMap {
         expr: Id,
@@ -246,12 +250,15 @@ impl Program {
             Op::Trace(a) => v(*a)?.trace(),
             Op::Det(a) => v(*a)?.det(bd).map_err(lim)?,
             Op::LinearMap { expr, vars } => linear_map(&*v(*expr)?, vars, span)?,
+            Op::Derive(a, d) => v(*a)?.derive(d, bd).map_err(lim)?,
         };
         Ok(Rc::new(value))
     }
 }
 
-fn for_each_child(op: &Op, mut f: impl FnMut(Id)) {
+/// Calls `f` on each child of `op`, in order: the one list of a node's children (evaluation,
+/// divisors, the structural code generator).
+pub fn for_each_child(op: &Op, mut f: impl FnMut(Id)) {
     match op {
         Op::Const(_) | Op::Sym(_) | Op::Unit(_) | Op::Identity(_) => {}
         Op::Neg(a)
@@ -267,7 +274,8 @@ fn for_each_child(op: &Op, mut f: impl FnMut(Id)) {
         | Op::Trace(a)
         | Op::Det(a)
         | Op::Column(a)
-        | Op::LinearMap { expr: a, .. } => f(*a),
+        | Op::LinearMap { expr: a, .. }
+        | Op::Derive(a, _) => f(*a),
         Op::Add(a, b)
         | Op::Sub(a, b)
         | Op::Scale(a, b)

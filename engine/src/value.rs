@@ -197,6 +197,37 @@ impl Value {
         Ok(Value { shape: self.shape, num, den: mul(&self.den, &s.num[0], bd)? })
     }
 
+    /// `D(self)` for the derivation `D = Σ cₖ ∂/∂vₖ` given as `(vₖ, cₖ)` (a partial derivative
+    /// is one pair with c = 1; an angle's, the chain rule through its atoms). The quotient rule:
+    /// `D(n/d) = (D(n)·d − n·D(d)) / d²`, so the value is defined exactly where `self` is.
+    pub fn derive(&self, d: &[(crate::algebra::Var, Poly)], bd: Bounds) -> R<Value> {
+        let apply = |p: &Poly| -> R<Poly> {
+            let mut out = Poly::zero();
+            for (v, c) in d {
+                let dp = p.derivative(*v);
+                if !dp.is_zero() {
+                    out = out.add(&mul(c, &dp, bd)?);
+                    check_terms(&out, bd)?;
+                }
+            }
+            Ok(out)
+        };
+        let dden = apply(&self.den)?;
+        if dden.is_zero() {
+            let num = self.num.iter().map(apply).collect::<R<Vec<_>>>()?;
+            return Ok(self.with_den(self.shape, num));
+        }
+        let mut num = Vec::with_capacity(self.num.len());
+        for n in &self.num {
+            let a = mul(&apply(n)?, &self.den, bd)?;
+            let b = mul(n, &dden, bd)?;
+            let e = a.sub(&b);
+            check_terms(&e, bd)?;
+            num.push(e);
+        }
+        Ok(Value { shape: self.shape, num, den: mul(&self.den, &self.den, bd)? })
+    }
+
     /// Combines two values entry-wise by a bilinear map given as a list of
     /// `(out, a_index, b_index, sign)` products, then divides by both denominators.
     fn bilinear(

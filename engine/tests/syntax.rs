@@ -73,6 +73,7 @@ fn sx(e: &Expr) -> String {
         ExprKind::Transpose(x) => list("T", &[x]),
         ExprKind::Conj(x) => list("bar", &[x]),
         ExprKind::Abs(x) => list("abs", &[x]),
+        ExprKind::Diff { expr, wrt, notation } => format!("(d{notation:?} {} {})", sx(expr), sx(wrt)),
         ExprKind::Index { base, index, .. } => {
             let i: Vec<String> = index.iter().map(u32::to_string).collect();
             format!("(index {} {})", sx(base), i.join(" "))

@@ -537,6 +537,23 @@ impl Poly {
         Poly::from_terms(terms)
     }
 
+    /// The partial derivative `∂self/∂v`, every other variable held fixed.
+    pub fn derivative(&self, v: Var) -> Poly {
+        let terms = self
+            .terms
+            .iter()
+            .filter_map(|(m, c)| {
+                let e = m.exp(v);
+                (e > 0).then(|| {
+                    let mut c = c.clone();
+                    c *= &Rational::from_i64(i64::from(e));
+                    (m.with_exp(v, e - 1), c)
+                })
+            })
+            .collect();
+        Poly::from_terms(terms)
+    }
+
     /// `(a, b)` with `self = a·v + b` and neither mentioning `v`, when `self` has degree ≤ 1
     /// in `v`.
     pub fn linear_in(&self, v: Var) -> Option<(Poly, Poly)> {

@@ -248,7 +248,14 @@ pub fn translate(prog: &Program, root: Id, inputs: &[(Var, String)]) -> Option<S
                 }
                 vec![acc]
             }
-            Op::Div(..) | Op::Inverse(_) | Op::Det(_) | Op::LinearMap { .. } | Op::Block(_) => return None,
+            Op::Div(..)
+            | Op::Inverse(_)
+            | Op::Det(_)
+            | Op::LinearMap { .. }
+            | Op::Block(_)
+            | Op::Derive(..) => {
+                return None;
+            }
         };
         val.insert(id, e);
     }
@@ -258,35 +265,5 @@ pub fn translate(prog: &Program, root: Id, inputs: &[(Var, String)]) -> Option<S
 }
 
 fn children(op: &Op, out: &mut Vec<Id>) {
-    match op {
-        Op::Const(_) | Op::Sym(_) | Op::Unit(_) | Op::Identity(_) => {}
-        Op::Neg(a)
-        | Op::Pow(a, _)
-        | Op::Inverse(a)
-        | Op::Conj(a)
-        | Op::VecPart(a)
-        | Op::ScalarPart(a)
-        | Op::Component(a, _)
-        | Op::Transpose(a)
-        | Op::Column(a)
-        | Op::Skew(a)
-        | Op::Norm2(a)
-        | Op::Trace(a)
-        | Op::Det(a)
-        | Op::LinearMap { expr: a, .. } => out.push(*a),
-        Op::Add(a, b)
-        | Op::Sub(a, b)
-        | Op::Scale(a, b)
-        | Op::Div(a, b)
-        | Op::Hamilton(a, b)
-        | Op::Dot(a, b)
-        | Op::Cross(a, b)
-        | Op::MatMul(a, b)
-        | Op::MakeQuat(a, b) => {
-            out.push(*a);
-            out.push(*b)
-        }
-        Op::MakeVec(ids) | Op::MakeMat(ids) => out.extend(ids.iter().copied()),
-        Op::Block(rows) => out.extend(rows.iter().flatten().copied()),
-    }
+    crate::typed::for_each_child(op, |c| out.push(c));
 }

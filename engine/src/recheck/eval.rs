@@ -133,6 +133,8 @@ const FUNCTIONS: &[(&str, usize)] = &[
     ("trace", 1),
     ("det", 1),
     ("col", 1),
+    // Parsed as a derivative, never called: listed so that the name stays reserved.
+    ("jacobian", 2),
 ];
 
 /// Names that are builtin (constants and functions): never a symbol or a definition.
@@ -172,7 +174,7 @@ impl<'n> Eval<'n> {
     }
 
     /// Charges the product of `a` and `b` to the work left, refusing it beyond [`MAX_WORK`].
-    fn guard(&mut self, a: &Val, b: &Val) -> R<()> {
+    pub(super) fn guard(&mut self, a: &Val, b: &Val) -> R<()> {
         let cost = size(a).saturating_mul(size(b));
         self.work = self.work.checked_sub(cost).ok_or_else(|| {
             format!(
@@ -261,6 +263,7 @@ impl<'n> Eval<'n> {
                 }
             }
             ExprKind::Abs(_) => Err("|…| is only meaningful to an even power".into()),
+            ExprKind::Diff { expr, wrt, notation } => self.diff(expr, wrt, *notation),
         }
     }
 

@@ -15,6 +15,7 @@
 //!   of the claim is nonzero, and the two sides of the entry differ, all evaluated exactly.
 
 pub mod cert;
+pub mod diff;
 pub mod eval;
 pub mod func;
 pub mod npoly;

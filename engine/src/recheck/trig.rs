@@ -109,7 +109,9 @@ pub fn angles(file: &ast::File, symbols: &rustc_hash::FxHashSet<String>) -> Hash
             | ExprKind::Conj(a)
             | ExprKind::Index { base: a, .. }
             | ExprKind::Abs(a) => exprs.push(a),
-            ExprKind::Binary { lhs, rhs, .. } => exprs.extend([&**lhs, &**rhs]),
+            ExprKind::Binary { lhs, rhs, .. } | ExprKind::Diff { expr: lhs, wrt: rhs, .. } => {
+                exprs.extend([&**lhs, &**rhs])
+            }
             ExprKind::CrossChain { items: xs, .. }
             | ExprKind::Call { args: xs, .. }
             | ExprKind::Tuple(xs)

@@ -12,7 +12,7 @@ use crate::algebra::PolyStyle;
 use crate::check::Verdict;
 use crate::names::{latex_name, show};
 use crate::replay::{Item, ItemKind, Replay};
-use crate::syntax::ast::{BinOp, Expr, ExprKind, Pattern, Stmt, StmtKind};
+use crate::syntax::ast::{BinOp, DiffNotation, Expr, ExprKind, Pattern, Stmt, StmtKind};
 
 /// A generated kernel, as the document lists it.
 pub struct KernelSummary {
@@ -362,6 +362,11 @@ pub fn expr_latex(e: &Expr) -> String {
         ExprKind::Transpose(a) => format!("{{{}}}^{{\\mathsf{{T}}}}", expr_latex(a)),
         ExprKind::Conj(a) => format!("\\overline{{{}}}", expr_latex(a)),
         ExprKind::Abs(a) => format!("\\lvert {} \\rvert", expr_latex(a)),
+        // `jacobian(f, q)` is the same ∂f/∂q as texts print it.
+        ExprKind::Diff { expr, wrt, notation } => {
+            let d = if *notation == DiffNotation::Ascii { "\\mathrm{d}" } else { "\\partial" };
+            format!("\\frac{{{d} {}}}{{{d} {}}}", expr_latex(expr), expr_latex(wrt))
+        }
         ExprKind::Index { base, index, .. } => {
             let sep = if index.iter().all(|&i| i < 10) { "" } else { "," };
             let i: Vec<String> = index.iter().map(u32::to_string).collect();

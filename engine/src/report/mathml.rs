@@ -8,7 +8,7 @@
 //! should not rely on that.
 
 use crate::algebra::{Monomial, Poly, Rational};
-use crate::syntax::ast::{BinOp, Expr, ExprKind, Pattern, Stmt, StmtKind};
+use crate::syntax::ast::{BinOp, DiffNotation, Expr, ExprKind, Pattern, Stmt, StmtKind};
 
 /// Escapes text for HTML and XML content and attribute values; control characters other than
 /// tab and newline become U+FFFD (the lexer refuses them, but this is the last line of defence).
@@ -299,6 +299,14 @@ pub fn expr(e: &Expr) -> String {
         ExprKind::Transpose(a) => transposed(expr(a)),
         ExprKind::Conj(a) => conjugated(expr(a)),
         ExprKind::Abs(a) => fenced("|", expr(a), "|"),
+        ExprKind::Diff { expr: f, wrt, notation } => {
+            let d = if *notation == DiffNotation::Ascii {
+                "<mi mathvariant=\"normal\">d</mi>"
+            } else {
+                "<mo>∂</mo>"
+            };
+            format!("<mfrac>{}{}</mfrac>", row(&[d.to_string(), expr(f)]), row(&[d.to_string(), expr(wrt)]))
+        }
         ExprKind::Index { base, index, .. } => {
             let mut i = Vec::new();
             for (k, n) in index.iter().enumerate() {

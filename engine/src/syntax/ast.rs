@@ -157,7 +157,7 @@ impl Expr {
             | ExprKind::Conj(a)
             | ExprKind::Index { base: a, .. }
             | ExprKind::Abs(a) => f(a),
-            ExprKind::Binary { lhs, rhs, .. } => {
+            ExprKind::Binary { lhs, rhs, .. } | ExprKind::Diff { expr: lhs, wrt: rhs, .. } => {
                 f(lhs);
                 f(rhs)
             }
@@ -218,6 +218,15 @@ pub enum ExprKind {
     Conj(Box<Expr>),
     /// `|e|`: only meaningful raised to an even power (`|q|²`).
     Abs(Box<Expr>),
+    /// `∂(e)/∂x`, `∂R/∂q`, `d(e)/d(x)` or `jacobian(e, q)`: the derivative of `e` with respect
+    /// to `wrt`: a [`ExprKind::Name`] for `∂` and `d` (kept as an expression so that every walk
+    /// over names sees it), any expression for `jacobian`. What it may be — a scalar symbol, an
+    /// angle, a vector or quaternion of distinct symbols — is decided in lowering.
+    Diff {
+        expr: Box<Expr>,
+        wrt: Box<Expr>,
+        notation: DiffNotation,
+    },
     /// `R[1,2]`, `v[2]`: an entry, 1-based as texts print it (row, column for a matrix).
     /// `index_span` covers the brackets.
     Index {
@@ -225,6 +234,17 @@ pub enum ExprKind {
         index: Vec<u32>,
         index_span: Span,
     },
+}
+
+/// How a derivative is written (the meaning is the same; the document renders it as written).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DiffNotation {
+    /// `∂(e)/∂x`, `∂R/∂q`
+    Partial,
+    /// `d(e)/d(x)`
+    Ascii,
+    /// `jacobian(e, q)`
+    Jacobian,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

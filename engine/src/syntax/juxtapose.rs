@@ -162,7 +162,7 @@ fn walk(e: &mut Expr, f: &mut dyn FnMut(&mut Expr)) {
         | ExprKind::Conj(a)
         | ExprKind::Index { base: a, .. }
         | ExprKind::Abs(a) => walk(a, f),
-        ExprKind::Binary { lhs, rhs, .. } => {
+        ExprKind::Binary { lhs, rhs, .. } | ExprKind::Diff { expr: lhs, wrt: rhs, .. } => {
             walk(lhs, f);
             walk(rhs, f);
         }

@@ -644,6 +644,7 @@ fn single_char(c: char) -> Option<Tok> {
         '*' => Tok::Star,
         '∘' => Tok::Compose,
         '⊗' => Tok::Otimes,
+        '∂' | '𝜕' => Tok::Partial,
         '•' | '·' | '⋅' | '.' => Tok::DotOp,
         '×' => Tok::CrossOp,
         '/' => Tok::Slash,

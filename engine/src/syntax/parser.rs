@@ -591,6 +591,11 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// The span of the token consumed last.
+    fn prev_span(&self) -> Span {
+        self.pos.checked_sub(1).and_then(|i| self.toks.get(i)).map_or(self.here(), |t| t.span)
+    }
+
     fn eat(&mut self, kind: &Tok) -> Option<Span> {
         self.is(kind).then(|| self.bump().span)
     }

@@ -116,6 +116,8 @@ pub(crate) enum Tok {
     Compose,
     /// `⊗`
     Otimes,
+    /// `∂` (also the mathematical italic `𝜕`): a partial derivative, `∂(e)/∂x`.
+    Partial,
     /// `•`, `·`, `⋅` or `.` (the keyword `dot` is [`Kw::Dot`]).
     DotOp,
     /// `×` (the keyword `cross` is [`Kw::Cross`]).

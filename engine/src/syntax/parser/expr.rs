@@ -30,6 +30,7 @@ use super::super::lexer::{Bracket, Kw, Tok, Token, exponent_too_large};
 use super::{Fail, PResult, Parser, syntax};
 use crate::diag::{Diagnostic, Span};
 
+mod diff;
 mod trig;
 use trig::TRIG;
 
@@ -48,6 +49,7 @@ const BUILTINS: &[&str] = &[
     "trace",
     "det",
     "col",
+    "jacobian",
 ];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -154,7 +156,7 @@ impl Parser<'_> {
     /// `=`, and `dot`/`cross` (operators in this position) cannot.
     fn begins_operand(t: &Token, ctx: Ctx) -> bool {
         match t.kind {
-            Tok::Num(_) | Tok::Name(_) | Tok::Open(_) => true,
+            Tok::Num(_) | Tok::Name(_) | Tok::Open(_) | Tok::Partial => true,
             Tok::Bar => !ctx.in_abs,
             _ => false,
         }
@@ -455,6 +457,12 @@ impl Parser<'_> {
                 Ok(Self::leaf(kind, span))
             }
             Tok::Name(n) if TRIG.contains(&n.as_str()) => self.trig(),
+            Tok::Partial => self.partial(),
+            Tok::Name(n)
+                if n == "d" && call && !self.functions.contains(n) && self.ascii_derivative_here() =>
+            {
+                self.ascii_derivative()
+            }
             Tok::Name(n) if call && (BUILTINS.contains(&n.as_str()) || self.functions.contains(n)) => {
                 let func = Ident { name: n.clone(), span };
                 self.call(func)
@@ -504,6 +512,9 @@ impl Parser<'_> {
         let start = self.bump().span;
         let open = self.bump().span;
         let (args, span) = self.paren_list(open)?;
+        if func.name == "jacobian" {
+            return self.jacobian(func, args, start.to(span));
+        }
         let depth = max_depth(&args);
         self.node(ExprKind::Call { func, args: unbox(args) }, start.to(span), depth)
     }
