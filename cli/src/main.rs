@@ -49,6 +49,10 @@ enum Command {
         /// The signature of the function to generate.
         #[arg(long, default_value = "pub fn rotation(q: [f64; 4]) -> [[f64; 3]; 3];")]
         signature: String,
+        /// Parameters to differentiate by, e.g. `--jacobian q,v`: the kernel returns the value
+        /// and one Jacobian per parameter (the macro's `jacobian = [q, v]`).
+        #[arg(long, value_delimiter = ',', value_name = "PARAM,...")]
+        jacobian: Vec<String>,
     },
     /// Prove a hand-written Rust function against a verified claim, without compiling it: the
     /// same check as `#[versor::verify]`. Exit 0 when proved, 1 when refuted or undecided, 2 on
@@ -217,7 +221,7 @@ fn run(command: Command) -> Result<ExitCode, String> {
             }
             Ok(if replay.verified() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
         }
-        Command::Emit { claim, derivation, form, signature } => {
+        Command::Emit { claim, derivation, form, signature, jacobian } => {
             let kernels = match claim {
                 None => {
                     let mut all = Vec::new();
@@ -232,6 +236,12 @@ fn run(command: Command) -> Result<ExitCode, String> {
                     let mut args = format!("claim = {claim:?}, form = {form:?}");
                     if let Some(d) = derivation {
                         args.push_str(&format!(", derivation = {:?}", d.display().to_string()));
+                    }
+                    if !jacobian.is_empty() {
+                        if let Some(bad) = jacobian.iter().find(|p| syn::parse_str::<syn::Ident>(p).is_err()) {
+                            return Err(format!("`--jacobian`: `{bad}` is not a parameter name"));
+                        }
+                        args.push_str(&format!(", jacobian = [{}]", jacobian.join(", ")));
                     }
                     let args: proc_macro2::TokenStream = args.parse().map_err(|e| format!("{e}"))?;
                     let item: proc_macro2::TokenStream =

@@ -30,6 +30,7 @@ pub(crate) mod args;
 pub(crate) mod claim;
 mod docs;
 pub(crate) mod form;
+mod jacobian;
 pub(crate) mod load;
 mod pivot;
 pub(crate) mod signature;
@@ -162,6 +163,14 @@ pub fn generate(
     let claim = claim::find(&r, claim_lit, &source.name, &errs)?;
     let sig = signature::read(&mut r, &func, &source.name, &args.binds, &errs)?;
     if sig.inputs.iter().any(|i| i.angle.is_some()) {
+        if let Some((key, _)) = &args.jacobian {
+            return Err(errs.at(
+                key.span(),
+                "a Jacobian kernel takes polynomial parameters, not angles: differentiate by the angle \
+                 in the derivation (`∂(f)/∂θ`) and build a kernel from that claim"
+                    .to_string(),
+            ));
+        }
         let ctx =
             angles::Context { args: &args, func: &func, form, limits: &limits, source: &source, errs: &errs };
         return angles::generate(&ctx, &r, &claim, sig);
@@ -170,6 +179,20 @@ pub fn generate(
         .map_err(|m| errs.on(&sig.element, m))?;
     let form_span = args.form.as_ref().map_or(claim_lit.span(), |f| f.span());
     let plan = form::plan(&r, &claim, &sig.inputs, form, &limits, form_span, &errs)?;
+    if let Some((key, wrt)) = &args.jacobian {
+        let ctx = jacobian::Context {
+            func: &func,
+            key,
+            wrt,
+            form,
+            limits: &limits,
+            derivation: &source.name,
+            track: source.track.clone(),
+            layout: args.layout.as_ref(),
+            errs: &errs,
+        };
+        return jacobian::generate(&ctx, &r, &claim, &sig, &plan, &scalar);
+    }
     let output = signature::output_kind(&sig.ret, plan.entries.shape, args.layout.as_ref())
         .map_err(|(s, m)| errs.at(s, m))?;
     let input_vars = provided(&r, &claim, &plan, &sig.inputs, func.sig.inputs.span(), &errs)?;

@@ -35,6 +35,35 @@ pub enum Output {
     Flat(Vec<usize>),
     /// `[[T; 3]; 3]`, rows of entries.
     Rows,
+    /// Tuples and arrays of outputs, nested (a value with its Jacobians).
+    Nested(Nest),
+}
+
+/// A nested arrangement of the program's outputs.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Nest {
+    /// Output `k`.
+    Leaf(usize),
+    /// `[a, b, …]`
+    Array(Vec<Nest>),
+    /// `(a, b, …)`
+    Tuple(Vec<Nest>),
+}
+
+impl Nest {
+    fn render(&self, outs: &[TokenStream]) -> TokenStream {
+        match self {
+            Nest::Leaf(k) => outs[*k].clone(),
+            Nest::Array(items) => {
+                let items = items.iter().map(|n| n.render(outs));
+                quote!([#(#items),*])
+            }
+            Nest::Tuple(items) => {
+                let items = items.iter().map(|n| n.render(outs));
+                quote!((#(#items),*))
+            }
+        }
+    }
 }
 
 /// Local names for the inputs: derivation names made into identifiers (`x'1` → `xp1`).
@@ -146,6 +175,7 @@ pub fn body(slp: &Slp, inputs: &[Ident], scalar: &Scalar, output: &Output) -> To
             });
             quote!([#(#rows),*])
         }
+        Output::Nested(n) => n.render(&outs),
     };
     quote! {
         #(#stmts)*

@@ -59,3 +59,52 @@ pub fn values(slp: &Slp, inputs: &[(Var, String)]) -> Vec<(Poly, Poly)> {
     }
     vals
 }
+
+/// The derivative outputs of a program that computes a value and its Jacobians, re-checked by
+/// forward differentiation of the program itself: for each `(k, i, v)`, output `k` must equal
+/// the derivative by the input variable `v` of output `i`, computed node by node with the sum
+/// and product rules over exact polynomials. This shares nothing with how the Jacobian entries
+/// were derived (the polynomials' own derivative) or built, so an error in either shows here.
+/// Programs that divide are refused (`Err(None)`); otherwise the first check that fails.
+pub fn derivatives(slp: &Slp, inputs: &[(Var, String)], checks: &[(usize, usize, Var)]) -> Result<(), Option<usize>> {
+    let vals = values(slp, inputs);
+    if vals.iter().any(|(_, d)| d != &Poly::one()) {
+        return Err(None);
+    }
+    let mut by: Vec<Var> = checks.iter().map(|c| c.2).collect();
+    by.sort();
+    by.dedup();
+    for v in by {
+        let mut dv: Vec<Poly> = Vec::with_capacity(slp.nodes().len());
+        for n in slp.nodes() {
+            let d = |id: &NodeId| &dv[id.0 as usize];
+            let x = |id: &NodeId| &vals[id.0 as usize].0;
+            let e = match n {
+                SNode::Input(i) => {
+                    if inputs[*i].0 == v {
+                        Poly::one()
+                    } else {
+                        Poly::zero()
+                    }
+                }
+                SNode::Const(_) => Poly::zero(),
+                SNode::Add(a, b) => d(a).add(d(b)),
+                SNode::Sub(a, b) => d(a).sub(d(b)),
+                SNode::Neg(a) => d(a).neg(),
+                SNode::Mul(a, b) => d(a).mul(x(b)).add(&x(a).mul(d(b))),
+                SNode::Div(..) => return Err(None),
+            };
+            dv.push(e);
+        }
+        for (n, &(k, i, w)) in checks.iter().enumerate() {
+            if w != v {
+                continue;
+            }
+            let (out, of) = (slp.outputs[k], slp.outputs[i]);
+            if vals[out.0 as usize].0 != dv[of.0 as usize] {
+                return Err(Some(n));
+            }
+        }
+    }
+    Ok(())
+}

@@ -66,6 +66,9 @@ pub struct KernelArgs {
     /// `bind(param = "object")`: the derivation's object a parameter is, where its Rust name is
     /// not that object's (`θ`, `𝐧` are not names a Rust API wants).
     pub binds: Vec<(syn::Ident, syn::LitStr)>,
+    /// `jacobian = [q, v]`: the parameters to differentiate by; the kernel returns the value and
+    /// one Jacobian per parameter (`kernel/jacobian.rs`).
+    pub jacobian: Option<(syn::Ident, Vec<syn::Ident>)>,
     pub limits: Vec<(syn::Ident, syn::LitInt)>,
 }
 
@@ -81,6 +84,7 @@ impl Parse for KernelArgs {
             real_ord: None,
             real_trig: None,
             binds: Vec::new(),
+            jacobian: None,
             limits: Vec::new(),
         };
         while !input.is_empty() {
@@ -132,6 +136,25 @@ impl Parse for KernelArgs {
                         }
                         continue;
                     }
+                    "jacobian" => {
+                        if args.jacobian.is_some() {
+                            return Err(syn::Error::new(key.span(), "`jacobian` is given twice"));
+                        }
+                        let content;
+                        syn::bracketed!(content in input);
+                        let ids = content.parse_terminated(<syn::Ident as Parse>::parse, syn::Token![,])?;
+                        if ids.is_empty() {
+                            return Err(syn::Error::new(
+                                key.span(),
+                                "`jacobian = []` names no parameter: list the parameters to differentiate by, `jacobian = [q, v]`",
+                            ));
+                        }
+                        args.jacobian = Some((key, ids.into_iter().collect()));
+                        if !input.is_empty() {
+                            input.parse::<syn::Token![,]>()?;
+                        }
+                        continue;
+                    }
                     "branches" => {
                         if args.branches.is_some() {
                             return Err(syn::Error::new(key.span(), "`branches` is given twice"));
@@ -149,7 +172,7 @@ impl Parse for KernelArgs {
                         return Err(syn::Error::new(
                             key.span(),
                             format!(
-                                "unknown argument `{name}`; the arguments are claim, branches, derivation, form, layout, real, real_ord, real_trig, bind(…), limits(…){}",
+                                "unknown argument `{name}`; the arguments are claim, branches, derivation, form, layout, jacobian, real, real_ord, real_trig, bind(…), limits(…){}",
                                 did_you_mean(&name, ARGUMENTS.iter().copied(), ("`", "`"))
                             ),
                         ));
@@ -170,7 +193,7 @@ impl Parse for KernelArgs {
 
 /// The argument names.
 const ARGUMENTS: &[&str] =
-    &["claim", "branches", "derivation", "form", "layout", "real", "real_ord", "real_trig", "bind", "limits"];
+    &["claim", "branches", "derivation", "form", "layout", "jacobian", "real", "real_ord", "real_trig", "bind", "limits"];
 
 /// Every spelling `form = "…"` accepts, as the error for an unknown one lists them.
 pub(crate) const FORM_NAMES: &[&str] =
@@ -203,6 +226,13 @@ pub(crate) fn read(args: TokenStream, item: TokenStream) -> syn::Result<Request>
             ));
         }
         _ => {}
+    }
+    if let (Some((key, _)), Some(_)) = (&args.jacobian, &args.branches) {
+        return Err(syn::Error::new(
+            key.span(),
+            "`jacobian` differentiates one claim's value: a pivoting kernel (`branches`) branches, and its \
+             derivative is not one polynomial",
+        ));
     }
     let mut limits = Limits::default();
     for (k, v) in &args.limits {

@@ -26,6 +26,7 @@ pub const SHIPPED: &[(&str, &str)] = &[
     ("euler-zyx-angles", include_str!("../../derivations/conventions/euler-zyx-angles.versor")),
     ("facts", include_str!("../../derivations/conventions/facts.versor")),
     ("forms", include_str!("../../derivations/conventions/forms.versor")),
+    ("jacobians", include_str!("../../derivations/conventions/jacobians.versor")),
     ("rotate-vector", include_str!("../../derivations/conventions/rotate-vector.versor")),
     ("shepperd", include_str!("../../derivations/conventions/shepperd.versor")),
     ("sola", include_str!("../../derivations/conventions/sola.versor")),

@@ -143,6 +143,8 @@ pub(crate) fn read(
             }
         }
         _ if same(&ret) => {}
+        // (value, Jacobians…): `kernel/jacobian.rs` checks each item.
+        _ if matches!(ret, syn::Type::Tuple(_)) => {}
         _ => {
             return Err(errs.on(
                 &ret,

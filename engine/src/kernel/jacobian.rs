@@ -1,0 +1,344 @@
+//! Jacobian kernels: `jacobian = [q, v]` returns the value and its Jacobians by those
+//! parameters from one straight-line program, so the value and the derivatives share their
+//! subexpressions.
+//!
+//! ```text
+//! #[kernel(derivation = "versor:rotate-vector", claim = "(RV.3)", form = "unit", jacobian = [q, v])]
+//! pub fn rotate_with_jacobians(q: [f64; 4], v: [f64; 3]) -> ([f64; 3], [[f64; 4]; 3], [[f64; 3]; 3]);
+//!   ─▶ entries E (the form's contract, as for any kernel), then ∂Eᵢ/∂xⱼ exactly
+//!   ─▶ one program for all of them, re-checked exactly against E and the derivatives,
+//!      and again by forward differentiation of the program itself
+//! ```
+//!
+//! The contract: the value is what the form computes, exactly as without `jacobian`; each
+//! Jacobian is the exact partial derivative of that polynomial function of the parameters' raw
+//! components, every component independent. Under form "unit" the value is the entries reduced
+//! modulo the unit norm, which agree with the claim's left side only on unit quaternions, so its
+//! derivative is that of the reduced polynomial: not a derivative along the sphere, and not the
+//! derivative of the homogeneous form. The docs say which.
+//!
+//! Layouts: for a scalar, vector or quaternion value, `J[i][j]` is ∂valueᵢ/∂pⱼ (entries in
+//! rows, the parameter's components in columns); for a 3×3 matrix value `J[j]` is the matrix
+//! ∂value/∂pⱼ; by a scalar parameter the Jacobian has the value's shape.
+
+use quote::quote;
+use syn::spanned::Spanned;
+
+use super::claim::Claim;
+use super::docs::{self, Rounding};
+use super::form::{Computes, Plan};
+use super::signature::{self, Input, Signature};
+use super::suggest::did_you_mean;
+use super::{Errs, Form, Kernel, KernelError};
+use crate::algebra::{Poly, Var};
+use crate::codegen::emit::{self, Nest, Output, Scalar};
+use crate::codegen::{bound, build, verify};
+use crate::limits::Limits;
+use crate::replay::Replay;
+use crate::value::Shape;
+
+/// What the caller already has for the kernel.
+pub(crate) struct Context<'a> {
+    pub func: &'a syn::ForeignItemFn,
+    pub key: &'a syn::Ident,
+    pub wrt: &'a [syn::Ident],
+    pub form: Form,
+    pub limits: &'a Limits,
+    pub derivation: &'a str,
+    pub track: Option<std::path::PathBuf>,
+    pub layout: Option<&'a syn::LitStr>,
+    pub errs: &'a Errs,
+}
+
+/// One Jacobian: the parameter, and the outputs it occupies.
+struct Block<'i> {
+    input: &'i Input,
+    /// The array dimensions of its Rust type, outermost first.
+    dims: Vec<usize>,
+}
+
+/// The dimensions of a value of `shape` as the kernels lay it out.
+fn dims_of(shape: Shape) -> Vec<usize> {
+    match shape {
+        Shape::Scalar => vec![],
+        Shape::Matrix(r, c) => vec![r as usize, c as usize],
+        s => vec![s.len()],
+    }
+}
+
+/// `T`, `[T; 3]`, `[[T; 4]; 3]` for the dimensions.
+fn type_text(dims: &[usize]) -> String {
+    dims.iter().rev().fold("T".to_string(), |t, n| format!("[{t}; {n}]"))
+}
+
+/// The dimensions of an array type and its element; `None` for anything else.
+fn array_dims(ty: &syn::Type) -> Option<(Vec<usize>, syn::Type)> {
+    let mut dims = Vec::new();
+    let mut t = ty.clone();
+    loop {
+        match signature::array_of(&t)? {
+            (Some(n), elem) => {
+                dims.push(n);
+                t = elem;
+            }
+            (None, elem) => return Some((dims, elem)),
+        }
+    }
+}
+
+pub(crate) fn generate(
+    ctx: &Context,
+    r: &Replay,
+    claim: &Claim,
+    sig: &Signature,
+    plan: &Plan,
+    scalar: &Scalar,
+) -> Result<Kernel, KernelError> {
+    let errs = ctx.errs;
+    let shape = plan.entries.shape;
+    if !matches!(shape, Shape::Scalar | Shape::Vector(_) | Shape::Quaternion | Shape::MAT3) {
+        return Err(errs.at(
+            ctx.key.span(),
+            format!("a Jacobian kernel differentiates scalars, vectors, quaternions and 3×3 matrices, not {}", shape.article()),
+        ));
+    }
+    // The parameters to differentiate by.
+    let mut blocks: Vec<Block> = Vec::new();
+    for (k, p) in ctx.wrt.iter().enumerate() {
+        let Some(input) = sig.inputs.iter().find(|i| i.ident == *p) else {
+            let names: Vec<String> = sig.inputs.iter().map(|i| i.ident.to_string()).collect();
+            return Err(errs.at(
+                p.span(),
+                format!(
+                    "`jacobian` names `{p}`, which is not a parameter of `{}`{}",
+                    ctx.func.sig.ident,
+                    did_you_mean(&p.to_string(), names.iter().map(String::as_str), ("`", "`"))
+                ),
+            ));
+        };
+        if ctx.wrt[..k].contains(p) {
+            return Err(errs.at(p.span(), format!("`{p}` is named twice in `jacobian`")));
+        }
+        if input.angle.is_some() || !matches!(input.shape, Shape::Scalar | Shape::Vector(_) | Shape::Quaternion) {
+            return Err(errs.at(
+                p.span(),
+                format!(
+                    "a Jacobian is taken by a scalar, vector or quaternion parameter; `{p}` is {}",
+                    if input.angle.is_some() { "an angle".to_string() } else { input.shape.article() }
+                ),
+            ));
+        }
+        let mut dims = dims_of(input.shape);
+        let value = dims_of(shape);
+        dims = if shape == Shape::MAT3 { [dims, value].concat() } else { [value, dims].concat() };
+        blocks.push(Block { input, dims });
+    }
+    // The value's entries must be polynomials: a derivative of a quotient is another quotient,
+    // and the forward re-check below reads programs that do not divide.
+    let Some(c) = plan.entries.den.as_constant().and_then(|c| c.recip()) else {
+        return Err(errs.at(
+            ctx.key.span(),
+            format!(
+                "({})'s value in form \"{}\" divides by an expression in the inputs; a Jacobian kernel needs polynomial entries{}",
+                claim.label,
+                ctx.form.name(),
+                if plan.computes == Computes::Divided { " (form \"normalised\" divides by |q|²: use \"unit\" or \"homogeneous\")" } else { "" }
+            ),
+        ));
+    };
+    let value: Vec<Poly> = plan.entries.num.iter().map(|p| p.scale(&c)).collect();
+    let n = value.len();
+
+    // The return type: (value, J₁, J₂, …).
+    let syn::Type::Tuple(ret) = &sig.ret else {
+        let want: Vec<String> = std::iter::once(type_text(&dims_of(shape)))
+            .chain(blocks.iter().map(|b| type_text(&b.dims)))
+            .collect();
+        return Err(errs.at(
+            sig.ret.span(),
+            format!("a Jacobian kernel returns the value and each Jacobian: `({})`", want.join(", ")),
+        ));
+    };
+    let elems: Vec<&syn::Type> = ret.elems.iter().collect();
+    if elems.len() != 1 + blocks.len() {
+        return Err(errs.at(
+            sig.ret.span(),
+            format!(
+                "the result is a tuple of {} items: the value and {} Jacobian{}, not {}",
+                1 + blocks.len(),
+                blocks.len(),
+                if blocks.len() == 1 { "" } else { "s" },
+                elems.len()
+            ),
+        ));
+    }
+    let value_out = signature::output_kind(elems[0], shape, ctx.layout).map_err(|(s, m)| errs.at(s, m))?;
+    let mut nests = vec![value_nest(&value_out, shape)];
+    let mut entries = value.clone();
+    // (output, value output, variable): what the forward re-check must find.
+    let mut checks: Vec<(usize, usize, Var)> = Vec::new();
+    let element = quote::ToTokens::to_token_stream(&sig.element).to_string();
+    for (b, ty) in blocks.iter().zip(&elems[1..]) {
+        let ok = array_dims(ty)
+            .is_some_and(|(d, e)| d == b.dims && quote::ToTokens::to_token_stream(&e).to_string() == element);
+        if !ok {
+            return Err(errs.at(
+                ty.span(),
+                format!(
+                    "the Jacobian by `{}` is `{}` with T = {element}: {}",
+                    b.input.ident,
+                    type_text(&b.dims),
+                    if shape == Shape::MAT3 {
+                        format!("J[j] is the matrix ∂value/∂{}ⱼ", b.input.ident)
+                    } else {
+                        format!("J[i][j] is ∂valueᵢ/∂{}ⱼ", b.input.ident)
+                    }
+                ),
+            ));
+        }
+        let m = b.input.vars.len();
+        let mut leaf = |i: usize, j: usize, entries: &mut Vec<Poly>| {
+            let v = b.input.vars[j];
+            entries.push(value[i].derivative(v));
+            checks.push((entries.len() - 1, i, v));
+            Nest::Leaf(entries.len() - 1)
+        };
+        let nest = match (shape, b.input.shape) {
+            (_, Shape::Scalar) => {
+                let leaves: Vec<Nest> = (0..n).map(|i| leaf(i, 0, &mut entries)).collect();
+                shape_nest(shape, leaves)
+            }
+            (Shape::Scalar, _) => Nest::Array((0..m).map(|j| leaf(0, j, &mut entries)).collect()),
+            (Shape::MAT3, _) => Nest::Array(
+                (0..m)
+                    .map(|j| {
+                        let leaves: Vec<Nest> = (0..n).map(|i| leaf(i, j, &mut entries)).collect();
+                        shape_nest(shape, leaves)
+                    })
+                    .collect(),
+            ),
+            _ => Nest::Array(
+                (0..n).map(|i| Nest::Array((0..m).map(|j| leaf(i, j, &mut entries)).collect())).collect(),
+            ),
+        };
+        nests.push(nest);
+    }
+
+    // One program for the value and every derivative, re-checked twice.
+    let input_vars: Vec<Var> = sig.inputs.iter().flat_map(|i| i.vars.clone()).collect();
+    if let Some(v) = entries.iter().flat_map(|p| p.vars()).find(|v| !input_vars.contains(v)) {
+        return Err(errs.at(
+            ctx.func.sig.inputs.span(),
+            format!("({}) depends on `{}`, which no parameter provides", claim.label, r.var_name(v)),
+        ));
+    }
+    let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
+    let slp = build::build(&named, &entries, &Poly::one()).map_err(|m| errs.at(ctx.func.sig.span(), m))?;
+    let ops = slp.op_count();
+    if ops.total() > ctx.limits.max_kernel_ops {
+        return Err(errs.at(
+            ctx.func.sig.ident.span(),
+            format!(
+                "the kernel would take {} operations, more than the limit `max_kernel_ops` = {}; {}",
+                ops.total(),
+                ctx.limits.max_kernel_ops,
+                Limits::how_to_raise("max_kernel_ops")
+            ),
+        ));
+    }
+    verify::outputs(&slp, &named, &entries, &Poly::one()).map_err(|k| {
+        errs.at(ctx.func.sig.span(), format!("internal error: the generated program differs from output {k}"))
+    })?;
+    verify::derivatives(&slp, &named, &checks).map_err(|k| {
+        errs.at(
+            ctx.func.sig.span(),
+            format!("internal error: forward differentiation of the program disagrees with its Jacobian ({k:?})"),
+        )
+    })?;
+
+    let all = bound::absolute_error_in_u(&slp);
+    let rounding = match &all {
+        Some(b) => Rounding::Box(b[..n].to_vec()),
+        None => Rounding::Unbounded("the program's error is not bounded over [−1, 1]".to_string()),
+    };
+    let (locals, bind) = signature::bindings(&sig.inputs, &named, None);
+    let body = emit::body(&slp, &locals, scalar, &Output::Nested(Nest::Tuple(nests)));
+    let mut lines = docs::lines(&docs::DocFacts {
+        derivation: ctx.derivation,
+        claim,
+        plan,
+        form: ctx.form,
+        inputs: &sig.inputs,
+        r,
+        output: &value_out,
+        ops,
+        rounding: &rounding,
+        written: false,
+    });
+    lines[0] = lines[0].replacen(" computes ", " computes, with its Jacobians, ", 1);
+    let names: Vec<String> = blocks.iter().map(|b| format!("∂value/∂{}", b.input.ident)).collect();
+    let mut extra = vec![
+        String::new(),
+        format!(" Returns `(value, {})`.", names.join(", ")),
+        format!(
+            " Jacobians: each is the exact partial derivative of the polynomial this function computes for the value, as a function of the parameters' raw components, every component independent{}.",
+            if plan.computes == Computes::Reduced {
+                " — for form \"unit\" that is the polynomial reduced modulo the unit norm, which equals the claim's left side only where the unit norm holds, so this is its derivative in ℝ⁴, not a derivative along the sphere and not that of the homogeneous form"
+            } else {
+                ""
+            }
+        ),
+        " They are re-checked exactly twice: against the derivatives of the verified entries, and by forward differentiation of this program (sum and product rules, node by node).".to_string(),
+    ];
+    for (b, name) in blocks.iter().zip(&names) {
+        let layout = if shape == Shape::MAT3 {
+            format!("`J[j]` is the matrix ∂value/∂{}ⱼ (rows)", b.input.ident)
+        } else if b.input.shape == Shape::Scalar {
+            "the value's layout".to_string()
+        } else if shape == Shape::Scalar {
+            format!("`J[j]` is ∂value/∂{}ⱼ", b.input.ident)
+        } else {
+            format!("`J[i][j]` is ∂valueᵢ/∂{}ⱼ", b.input.ident)
+        };
+        extra.push(format!(" `{name}`: `{}`, {layout}.", type_text(&b.dims).replace('T', &element)));
+    }
+    if let Some(b) = &all {
+        let worst = b[n..].iter().copied().fold(0.0f64, f64::max);
+        extra.push(format!(
+            " Rounding of the Jacobians (same model and domain as the value's): every entry within {worst} u."
+        ));
+    }
+    lines.extend(extra);
+    let item = super::function_item(ctx.func, &lines, ctx.track.clone(), quote!(#(#bind)* #body));
+    Ok(Kernel {
+        name: ctx.func.sig.ident.to_string(),
+        item,
+        ops,
+        form: ctx.form,
+        claim: claim.label.clone(),
+        derivation: ctx.derivation.to_string(),
+        hypotheses: plan.hypotheses.clone(),
+        error_bounds: all,
+    })
+}
+
+/// The value's outputs `0..n` arranged as its own output kind says.
+fn value_nest(out: &Output, shape: Shape) -> Nest {
+    match out {
+        Output::Scalar => Nest::Leaf(0),
+        Output::Flat(order) => Nest::Array(order.iter().map(|&k| Nest::Leaf(k)).collect()),
+        Output::Rows | Output::Nested(_) => shape_nest(shape, (0..shape.len()).map(Nest::Leaf).collect()),
+    }
+}
+
+/// Leaves in a value's shape: one leaf, a flat array, or rows of a 3×3 matrix.
+fn shape_nest(shape: Shape, mut leaves: Vec<Nest>) -> Nest {
+    match shape {
+        Shape::Scalar => leaves.pop().unwrap_or(Nest::Leaf(0)),
+        Shape::MAT3 => {
+            let rows: Vec<Nest> = (0..3).map(|_| Nest::Array(leaves.drain(..3).collect())).collect();
+            Nest::Array(rows)
+        }
+        _ => Nest::Array(leaves),
+    }
+}
