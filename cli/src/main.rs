@@ -49,8 +49,9 @@ enum Command {
         /// The signature of the function to generate.
         #[arg(long, default_value = "pub fn rotation(q: [f64; 4]) -> [[f64; 3]; 3];")]
         signature: String,
-        /// Parameters to differentiate by, e.g. `--jacobian q,v`: the kernel returns the value
-        /// and one Jacobian per parameter (the macro's `jacobian = [q, v]`).
+        /// Parameters to differentiate by, e.g. `--jacobian q,v` or `--jacobian 'q=(JA.2a),v'`
+        /// (with the claim whose right side states that Jacobian as written): the kernel returns
+        /// the value and one Jacobian per parameter (the macro's `jacobian = [q = "(JA.2a)", v]`).
         #[arg(long, value_delimiter = ',', value_name = "PARAM,...")]
         jacobian: Vec<String>,
     },
@@ -238,10 +239,21 @@ fn run(command: Command) -> Result<ExitCode, String> {
                         args.push_str(&format!(", derivation = {:?}", d.display().to_string()));
                     }
                     if !jacobian.is_empty() {
-                        if let Some(bad) = jacobian.iter().find(|p| syn::parse_str::<syn::Ident>(p).is_err()) {
-                            return Err(format!("`--jacobian`: `{bad}` is not a parameter name"));
+                        let mut items = Vec::new();
+                        for p in &jacobian {
+                            let (name, claim) = match p.split_once('=') {
+                                Some((n, c)) => (n.trim(), Some(c.trim().trim_matches('"'))),
+                                None => (p.trim(), None),
+                            };
+                            if syn::parse_str::<syn::Ident>(name).is_err() {
+                                return Err(format!("`--jacobian`: `{name}` is not a parameter name"));
+                            }
+                            items.push(match claim {
+                                Some(c) => format!("{name} = {c:?}"),
+                                None => name.to_string(),
+                            });
                         }
-                        args.push_str(&format!(", jacobian = [{}]", jacobian.join(", ")));
+                        args.push_str(&format!(", jacobian = [{}]", items.join(", ")));
                     }
                     let args: proc_macro2::TokenStream = args.parse().map_err(|e| format!("{e}"))?;
                     let item: proc_macro2::TokenStream =

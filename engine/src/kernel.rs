@@ -136,6 +136,7 @@ pub fn generate(
         .claim
         .iter()
         .chain(args.branches.iter().flat_map(|(_, lits)| lits))
+        .chain(args.jacobian.iter().flat_map(|(_, ps)| ps.iter().filter_map(|(_, c)| c.as_ref())))
         .map(claim::label_of)
         .collect();
     let shared = load::replay(&source, &limits, &focus);

@@ -90,6 +90,14 @@ impl Builder {
                 return self.slp.add(SNode::Add(other, other));
             }
         }
+        // (−x)·y is −(x·y): the product is shared with x·y, and the sign often folds into a
+        // subtraction later.
+        for (x, y) in [(a, b), (b, a)] {
+            if let SNode::Neg(nx) = self.slp.node(x).clone() {
+                let p = self.mul(nx, y);
+                return self.neg(p);
+            }
+        }
         self.slp.add(SNode::Mul(a, b))
     }
 
@@ -106,10 +114,17 @@ impl Builder {
 /// if the expression uses an operation this translation does not cover (division, inverse,
 /// implicit matrices), in which case only the expanded form is used.
 pub fn translate(prog: &Program, root: Id, inputs: &[(Var, String)]) -> Option<Slp> {
+    translate_all(prog, &[root], inputs)
+}
+
+/// One program computing every root as written, their outputs one after another; subexpressions
+/// that the roots share (a value and its Jacobian written over the same `𝐪 × v`) are computed
+/// once.
+pub fn translate_all(prog: &Program, roots: &[Id], inputs: &[(Var, String)]) -> Option<Slp> {
     let index: HashMap<Var, usize> = inputs.iter().enumerate().map(|(k, (v, _))| (*v, k)).collect();
     let mut b = Builder { slp: Slp::new(inputs.iter().map(|(_, n)| n.clone()).collect()) };
     // Reachable nodes, evaluated in ascending id order (children first).
-    let mut reach = vec![root];
+    let mut reach = roots.to_vec();
     let mut seen = std::collections::HashSet::new();
     let mut i = 0;
     while i < reach.len() {
@@ -248,11 +263,32 @@ pub fn translate(prog: &Program, root: Id, inputs: &[(Var, String)]) -> Option<S
                 }
                 vec![acc]
             }
+            Op::Block(rows) => {
+                // Each block's entries go to its place, row-major (as `typed::block` lays them).
+                let (_, cols) = node.shape.dims()?;
+                let mut out: Vec<Option<NodeId>> = vec![None; node.shape.len()];
+                let mut top = 0;
+                for row in rows {
+                    let (mut left, mut height) = (0, 1);
+                    for part in row {
+                        let (h, w) = prog.shape(*part).dims()?;
+                        let vals = g(part)?;
+                        for i in 0..h {
+                            for j in 0..w {
+                                *out.get_mut((top + i) * cols + left + j)? = Some(vals[i * w + j]);
+                            }
+                        }
+                        left += w;
+                        height = h;
+                    }
+                    top += height;
+                }
+                out.into_iter().collect::<Option<Vec<_>>>()?
+            }
             Op::Div(..)
             | Op::Inverse(_)
             | Op::Det(_)
             | Op::LinearMap { .. }
-            | Op::Block(_)
             | Op::Derive(..) => {
                 return None;
             }
@@ -260,7 +296,9 @@ pub fn translate(prog: &Program, root: Id, inputs: &[(Var, String)]) -> Option<S
         val.insert(id, e);
     }
     let mut slp = b.slp;
-    slp.outputs = val.remove(&root)?;
+    for root in roots {
+        slp.outputs.extend(val.get(root)?.iter().copied());
+    }
     Some(slp)
 }
 

@@ -66,9 +66,10 @@ pub struct KernelArgs {
     /// `bind(param = "object")`: the derivation's object a parameter is, where its Rust name is
     /// not that object's (`θ`, `𝐧` are not names a Rust API wants).
     pub binds: Vec<(syn::Ident, syn::LitStr)>,
-    /// `jacobian = [q, v]`: the parameters to differentiate by; the kernel returns the value and
-    /// one Jacobian per parameter (`kernel/jacobian.rs`).
-    pub jacobian: Option<(syn::Ident, Vec<syn::Ident>)>,
+    /// `jacobian = [q = "(JA.2)", v]`: the parameters to differentiate by, each optionally with
+    /// the claim whose right side states that Jacobian in a form to compute; the kernel returns
+    /// the value and one Jacobian per parameter (`kernel/jacobian.rs`).
+    pub jacobian: Option<(syn::Ident, Vec<(syn::Ident, Option<syn::LitStr>)>)>,
     pub limits: Vec<(syn::Ident, syn::LitInt)>,
 }
 
@@ -142,7 +143,19 @@ impl Parse for KernelArgs {
                         }
                         let content;
                         syn::bracketed!(content in input);
-                        let ids = content.parse_terminated(<syn::Ident as Parse>::parse, syn::Token![,])?;
+                        let ids = content.parse_terminated(
+                            |p: ParseStream| {
+                                let id: syn::Ident = p.parse()?;
+                                let claim = if p.peek(syn::Token![=]) {
+                                    p.parse::<syn::Token![=]>()?;
+                                    Some(p.parse::<syn::LitStr>()?)
+                                } else {
+                                    None
+                                };
+                                Ok((id, claim))
+                            },
+                            syn::Token![,],
+                        )?;
                         if ids.is_empty() {
                             return Err(syn::Error::new(
                                 key.span(),

@@ -32,7 +32,7 @@ use super::suggest::did_you_mean;
 use super::{Errs, Form, Kernel, KernelError};
 use crate::algebra::{Poly, Var};
 use crate::codegen::emit::{self, Nest, Output, Scalar};
-use crate::codegen::{bound, build, verify};
+use crate::codegen::{bound, build, structural, verify};
 use crate::limits::Limits;
 use crate::replay::Replay;
 use crate::value::Shape;
@@ -41,7 +41,7 @@ use crate::value::Shape;
 pub(crate) struct Context<'a> {
     pub func: &'a syn::ForeignItemFn,
     pub key: &'a syn::Ident,
-    pub wrt: &'a [syn::Ident],
+    pub wrt: &'a [(syn::Ident, Option<syn::LitStr>)],
     pub form: Form,
     pub limits: &'a Limits,
     pub derivation: &'a str,
@@ -55,6 +55,19 @@ struct Block<'i> {
     input: &'i Input,
     /// The array dimensions of its Rust type, outermost first.
     dims: Vec<usize>,
+    /// The claim whose right side states this Jacobian as written (`q = "(JA.2)"`).
+    claim: Option<Claim>,
+}
+
+/// A program for the value and its Jacobians, the exact entries it must compute, and how the
+/// forward re-check relates them.
+struct Candidate {
+    slp: crate::codegen::slp::Slp,
+    entries: Vec<Poly>,
+    checks: Vec<(usize, usize, Var)>,
+    nests: Vec<Nest>,
+    /// Computed as written in the claims (the value's left side, the Jacobians' right sides).
+    written: bool,
 }
 
 /// The dimensions of a value of `shape` as the kernels lay it out.
@@ -104,7 +117,7 @@ pub(crate) fn generate(
     }
     // The parameters to differentiate by.
     let mut blocks: Vec<Block> = Vec::new();
-    for (k, p) in ctx.wrt.iter().enumerate() {
+    for (k, (p, claim_lit)) in ctx.wrt.iter().enumerate() {
         let Some(input) = sig.inputs.iter().find(|i| i.ident == *p) else {
             let names: Vec<String> = sig.inputs.iter().map(|i| i.ident.to_string()).collect();
             return Err(errs.at(
@@ -116,7 +129,7 @@ pub(crate) fn generate(
                 ),
             ));
         };
-        if ctx.wrt[..k].contains(p) {
+        if ctx.wrt[..k].iter().any(|(q, _)| q == p) {
             return Err(errs.at(p.span(), format!("`{p}` is named twice in `jacobian`")));
         }
         if input.angle.is_some() || !matches!(input.shape, Shape::Scalar | Shape::Vector(_) | Shape::Quaternion) {
@@ -131,7 +144,17 @@ pub(crate) fn generate(
         let mut dims = dims_of(input.shape);
         let value = dims_of(shape);
         dims = if shape == Shape::MAT3 { [dims, value].concat() } else { [value, dims].concat() };
-        blocks.push(Block { input, dims });
+        let claim = match claim_lit {
+            None => None,
+            Some(lit) => {
+                let c = super::claim::find(r, lit, ctx.derivation, errs)?;
+                if c.rhs_node.is_none() {
+                    return Err(errs.at(lit.span(), format!("({}) has no right side to compute", c.label)));
+                }
+                Some(c)
+            }
+        };
+        blocks.push(Block { input, dims, claim });
     }
     // The value's entries must be polynomials: a derivative of a quotient is another quotient,
     // and the forward re-check below reads programs that do not divide.
@@ -173,10 +196,6 @@ pub(crate) fn generate(
         ));
     }
     let value_out = signature::output_kind(elems[0], shape, ctx.layout).map_err(|(s, m)| errs.at(s, m))?;
-    let mut nests = vec![value_nest(&value_out, shape)];
-    let mut entries = value.clone();
-    // (output, value output, variable): what the forward re-check must find.
-    let mut checks: Vec<(usize, usize, Var)> = Vec::new();
     let element = quote::ToTokens::to_token_stream(&sig.element).to_string();
     for (b, ty) in blocks.iter().zip(&elems[1..]) {
         let ok = array_dims(ty)
@@ -196,45 +215,57 @@ pub(crate) fn generate(
                 ),
             ));
         }
-        let m = b.input.vars.len();
-        let mut leaf = |i: usize, j: usize, entries: &mut Vec<Poly>| {
-            let v = b.input.vars[j];
-            entries.push(value[i].derivative(v));
-            checks.push((entries.len() - 1, i, v));
-            Nest::Leaf(entries.len() - 1)
-        };
-        let nest = match (shape, b.input.shape) {
-            (_, Shape::Scalar) => {
-                let leaves: Vec<Nest> = (0..n).map(|i| leaf(i, 0, &mut entries)).collect();
-                shape_nest(shape, leaves)
-            }
-            (Shape::Scalar, _) => Nest::Array((0..m).map(|j| leaf(0, j, &mut entries)).collect()),
-            (Shape::MAT3, _) => Nest::Array(
-                (0..m)
-                    .map(|j| {
-                        let leaves: Vec<Nest> = (0..n).map(|i| leaf(i, j, &mut entries)).collect();
-                        shape_nest(shape, leaves)
-                    })
-                    .collect(),
-            ),
-            _ => Nest::Array(
-                (0..n).map(|i| Nest::Array((0..m).map(|j| leaf(i, j, &mut entries)).collect())).collect(),
-            ),
-        };
-        nests.push(nest);
     }
-
-    // One program for the value and every derivative, re-checked twice.
     let input_vars: Vec<Var> = sig.inputs.iter().flat_map(|i| i.vars.clone()).collect();
-    if let Some(v) = entries.iter().flat_map(|p| p.vars()).find(|v| !input_vars.contains(v)) {
-        return Err(errs.at(
-            ctx.func.sig.inputs.span(),
-            format!("({}) depends on `{}`, which no parameter provides", claim.label, r.var_name(v)),
-        ));
-    }
     let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
+    let provided = |entries: &[Poly]| -> Result<(), KernelError> {
+        match entries.iter().flat_map(|p| p.vars()).find(|v| !input_vars.contains(v)) {
+            Some(v) => Err(errs.at(
+                ctx.func.sig.inputs.span(),
+                format!("({}) depends on `{}`, which no parameter provides", claim.label, r.var_name(v)),
+            )),
+            None => Ok(()),
+        }
+    };
+
+    // The expanded candidate: the form's entries and their derivatives, built together.
+    let (entries, checks, nests) = layout_entries(&value, &value_out, shape, &blocks);
+    provided(&entries)?;
     let slp = build::build(&named, &entries, &Poly::one()).map_err(|m| errs.at(ctx.func.sig.span(), m))?;
-    let ops = slp.op_count();
+    let expanded = Candidate { slp, entries, checks, nests, written: false };
+    // As written: the value's left side and each Jacobian claim's right side, translated
+    // together so that what they share is computed once; the Jacobians must be the exact
+    // derivatives of the value *as written* (what this program computes).
+    let as_written = match (claim.lhs_node, blocks.iter().all(|b| b.claim.is_some())) {
+        (Some(lhs), true) if claim.lhs.den.as_constant().is_some_and(|d| d.is_one()) => {
+            let roots: Vec<crate::typed::Id> =
+                std::iter::once(lhs).chain(blocks.iter().filter_map(|b| b.claim.as_ref()?.rhs_node)).collect();
+            structural::translate_all(&r.prog, &roots, &named).map(|slp| {
+                let (entries, checks, nests) = layout_entries(&claim.lhs.num, &value_out, shape, &blocks);
+                Candidate { slp, entries, checks, nests, written: true }
+            })
+        }
+        _ => None,
+    };
+    let named_claims = blocks.iter().any(|b| b.claim.is_some());
+    let chosen = match as_written {
+        Some(w) if exact(&w, &named).is_ok() => {
+            if w.slp.op_count().total() <= expanded.slp.op_count().total() { w } else { expanded }
+        }
+        w if named_claims => {
+            let why = match w {
+                None => "its right sides (or the value's left side) use an operation that cannot be computed as written, or a block lacks a claim".to_string(),
+                Some(w) => match exact(&w, &named) {
+                    Err(k) => format!("output {k} of the program as written is not the derivative of ({})'s left side as written", claim.label),
+                    Ok(()) => unreachable!(),
+                },
+            };
+            let at = ctx.wrt.iter().find_map(|(_, c)| c.as_ref()).map_or(ctx.key.span(), |c| c.span());
+            return Err(errs.at(at, format!("the Jacobian claims cannot be computed as written: {why}")));
+        }
+        _ => expanded,
+    };
+    let ops = chosen.slp.op_count();
     if ops.total() > ctx.limits.max_kernel_ops {
         return Err(errs.at(
             ctx.func.sig.ident.span(),
@@ -246,15 +277,10 @@ pub(crate) fn generate(
             ),
         ));
     }
-    verify::outputs(&slp, &named, &entries, &Poly::one()).map_err(|k| {
+    exact(&chosen, &named).map_err(|k| {
         errs.at(ctx.func.sig.span(), format!("internal error: the generated program differs from output {k}"))
     })?;
-    verify::derivatives(&slp, &named, &checks).map_err(|k| {
-        errs.at(
-            ctx.func.sig.span(),
-            format!("internal error: forward differentiation of the program disagrees with its Jacobian ({k:?})"),
-        )
-    })?;
+    let Candidate { slp, nests, written, .. } = chosen;
 
     let all = bound::absolute_error_in_u(&slp);
     let rounding = match &all {
@@ -273,7 +299,7 @@ pub(crate) fn generate(
         output: &value_out,
         ops,
         rounding: &rounding,
-        written: false,
+        written,
     });
     lines[0] = lines[0].replacen(" computes ", " computes, with its Jacobians, ", 1);
     let names: Vec<String> = blocks.iter().map(|b| format!("∂value/∂{}", b.input.ident)).collect();
@@ -341,4 +367,54 @@ fn shape_nest(shape: Shape, mut leaves: Vec<Nest>) -> Nest {
         }
         _ => Nest::Array(leaves),
     }
+}
+
+/// The exact re-checks of a candidate: every output against its entry, and the Jacobians
+/// against forward differentiation of the program.
+fn exact(c: &Candidate, named: &[(Var, String)]) -> Result<(), String> {
+    verify::outputs(&c.slp, named, &c.entries, &Poly::one()).map_err(|k| format!("{k}"))?;
+    verify::derivatives(&c.slp, named, &c.checks)
+        .map_err(|k| format!("{k:?} (forward differentiation of the program disagrees with its Jacobian)"))
+}
+
+/// The entries a program must compute for the value `value`: the value, then each block's
+/// derivatives in the order its Rust type nests them; the forward re-checks; and the nesting of
+/// the outputs into the result.
+fn layout_entries(
+    value: &[Poly],
+    value_out: &Output,
+    shape: Shape,
+    blocks: &[Block],
+) -> (Vec<Poly>, Vec<(usize, usize, Var)>, Vec<Nest>) {
+    let n = value.len();
+    let mut entries = value.to_vec();
+    let mut checks = Vec::new();
+    let mut nests = vec![value_nest(value_out, shape)];
+    for b in blocks {
+        let m = b.input.vars.len();
+        let mut leaf = |i: usize, j: usize| {
+            let v = b.input.vars[j];
+            entries.push(value[i].derivative(v));
+            checks.push((entries.len() - 1, i, v));
+            Nest::Leaf(entries.len() - 1)
+        };
+        let nest = match (shape, b.input.shape) {
+            (_, Shape::Scalar) => {
+                let leaves: Vec<Nest> = (0..n).map(|i| leaf(i, 0)).collect();
+                shape_nest(shape, leaves)
+            }
+            (Shape::Scalar, _) => Nest::Array((0..m).map(|j| leaf(0, j)).collect()),
+            (Shape::MAT3, _) => Nest::Array(
+                (0..m)
+                    .map(|j| {
+                        let leaves: Vec<Nest> = (0..n).map(|i| leaf(i, j)).collect();
+                        shape_nest(shape, leaves)
+                    })
+                    .collect(),
+            ),
+            _ => Nest::Array((0..n).map(|i| Nest::Array((0..m).map(|j| leaf(i, j)).collect())).collect()),
+        };
+        nests.push(nest);
+    }
+    (entries, checks, nests)
 }
