@@ -100,6 +100,7 @@ pub mod convert;
 // LaTeX there, and it passes inline HTML through (docs/ARCHITECTURE.md, Invariants).
 #[doc = include_str!("derivation.html")]
 pub mod derivation {}
+pub mod jacobians;
 pub mod kernels;
 pub mod rotate;
 
@@ -124,6 +125,7 @@ pub const KERNEL_SOURCES: &[(&str, &str)] = &[
     ("kernels.rs", include_str!("kernels.rs")),
     ("rotate.rs", include_str!("rotate.rs")),
     ("angles.rs", include_str!("angles.rs")),
+    ("jacobians.rs", include_str!("jacobians.rs")),
 ];
 
 /// The scalars the generic kernels run on: `f32` and `f64`, and with the `nalgebra` feature

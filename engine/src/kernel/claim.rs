@@ -27,6 +27,8 @@ pub(crate) struct Claim {
     pub rhs_text: String,
     pub lhs_node: Option<crate::typed::Id>,
     pub rhs_node: Option<crate::typed::Id>,
+    /// The right side of the last link (`a = b = c`: `c`), the form a chain arrives at.
+    pub last_rhs_node: Option<crate::typed::Id>,
     pub lhs: Rc<Value>,
     pub rhs: Rc<Value>,
 }
@@ -137,6 +139,7 @@ pub(crate) fn find(r: &Replay, lit: &syn::LitStr, name: &str, errs: &Errs) -> Re
         rhs_text: r.text(link.rhs_span).to_string(),
         lhs_node: link.nodes.map(|(l, _)| l),
         rhs_node: link.nodes.map(|(_, r)| r),
+        last_rhs_node: it.links.last().and_then(|l| l.nodes).map(|(_, r)| r),
         lhs,
         rhs,
     })

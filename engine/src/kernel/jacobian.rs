@@ -148,7 +148,7 @@ pub(crate) fn generate(
             None => None,
             Some(lit) => {
                 let c = super::claim::find(r, lit, ctx.derivation, errs)?;
-                if c.rhs_node.is_none() {
+                if c.last_rhs_node.is_none() {
                     return Err(errs.at(lit.span(), format!("({}) has no right side to compute", c.label)));
                 }
                 Some(c)
@@ -239,7 +239,7 @@ pub(crate) fn generate(
     let as_written = match (claim.lhs_node, blocks.iter().all(|b| b.claim.is_some())) {
         (Some(lhs), true) if claim.lhs.den.as_constant().is_some_and(|d| d.is_one()) => {
             let roots: Vec<crate::typed::Id> =
-                std::iter::once(lhs).chain(blocks.iter().filter_map(|b| b.claim.as_ref()?.rhs_node)).collect();
+                std::iter::once(lhs).chain(blocks.iter().filter_map(|b| b.claim.as_ref()?.last_rhs_node)).collect();
             structural::translate_all(&r.prog, &roots, &named).map(|slp| {
                 let (entries, checks, nests) = layout_entries(&claim.lhs.num, &value_out, shape, &blocks);
                 Candidate { slp, entries, checks, nests, written: true }
@@ -254,7 +254,20 @@ pub(crate) fn generate(
         }
         w if named_claims => {
             let why = match w {
-                None => "its right sides (or the value's left side) use an operation that cannot be computed as written, or a block lacks a claim".to_string(),
+                None => {
+                    // Name what cannot be translated: a parameter without a claim, else the first
+                    // expression that uses an operation with no program as written.
+                    let untranslatable = |id: Option<crate::typed::Id>| {
+                        id.is_none_or(|id| structural::translate(&r.prog, id, &named).is_none())
+                    };
+                    if let Some(b) = blocks.iter().find(|b| b.claim.is_none()) {
+                        format!("`{}` has no claim (name one for every parameter, or none)", b.input.ident)
+                    } else if let Some(c) = blocks.iter().filter_map(|b| b.claim.as_ref()).find(|c| untranslatable(c.last_rhs_node)) {
+                        format!("({})'s last right side uses an operation that has no program as written (a definition by `such that`, a division, an inverse)", c.label)
+                    } else {
+                        format!("({})'s left side has no program as written, or divides", claim.label)
+                    }
+                }
                 Some(w) => match exact(&w, &named) {
                     Err(k) => format!("output {k} of the program as written is not the derivative of ({})'s left side as written", claim.label),
                     Ok(()) => unreachable!(),
