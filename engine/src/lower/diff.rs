@@ -118,7 +118,8 @@ impl Lowering<'_> {
                 let what = if shape == Shape::Scalar {
                     "it".to_string()
                 } else {
-                    format!("its {}", shape.entry_name(k))
+                    // "its scalar part", "its component 2", "its vector component 1".
+                    format!("its {}", shape.entry_name(k).trim_start_matches("the "))
                 };
                 return not_symbols(self, &format!("{what} is not a symbol"));
             };
@@ -152,8 +153,8 @@ impl Lowering<'_> {
                         self.text(wrt.span)
                     ),
                 )
-                .with_label("a matrix differentiated by a vector")
-                .with_secondary(f.span, format!("{}", shape.article()))
+                .with_label(format!("{} differentiated by a vector", shape.article()))
+                .with_secondary(f.span, shape.article())
                 .with_note("differentiate by one entry at a time (`∂(R)/∂q0`), or by a vector of a vector");
                 self.diags.push(d);
                 return None;

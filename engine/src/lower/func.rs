@@ -246,9 +246,10 @@ impl Lowering<'_> {
     }
 }
 
-/// Whether `e` holds an unbracketed × chain or a call of `cos`, `sin` or `tan`: neither may be
-/// in a function body (a chain's grouping would be picked once for every application; an angle
-/// must be a declared symbol, not a parameter).
+/// Whether `e` holds an unbracketed × chain, a call of `cos`, `sin` or `tan`, or a derivative:
+/// none may be in a function body (a chain's grouping would be picked once for every
+/// application; an angle must be a declared symbol, not a parameter; a derivative would be of
+/// the body with its arguments substituted, not of the function).
 pub fn refused_in_body(e: &Expr) -> Option<(Span, &'static str)> {
     let mut found = None;
     super::visit(e, &mut |x| {
@@ -261,6 +262,16 @@ pub fn refused_in_body(e: &Expr) -> Option<(Span, &'static str)> {
             }
             ExprKind::Call { func, .. } if super::trig::is_trig(&func.name) => {
                 found = Some((x.span, "cos, sin or tan: angles are not supported in function bodies"))
+            }
+            // The body is expanded with the arguments in place of the parameters, so a derivative
+            // there would be taken after substituting: `let g(t) = ∂(t y)/∂t` would give
+            // g(y) = ∂(y y)/∂y = 2y, where g(t) = y.
+            ExprKind::Diff { .. } => {
+                found = Some((
+                    x.span,
+                    "a derivative: it would be taken after the arguments are substituted (differentiate \
+                     the application instead, `∂(g(t))/∂t`)",
+                ))
             }
             _ => {}
         }

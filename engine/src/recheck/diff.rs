@@ -49,6 +49,12 @@ fn derive(v: &Val, d: &[(Sym, NPoly)]) -> Val {
 
 impl Eval<'_> {
     pub(super) fn diff(&mut self, f: &Expr, wrt: &Expr, notation: DiffNotation) -> R<Val> {
+        // In a function body the parameters are already the arguments: the derivative would be
+        // of the substituted body, not of the function. (Every parameter binds a name, so the
+        // locals are empty exactly outside a body.)
+        if !self.locals.is_empty() {
+            return Err("a derivative in a function body".into());
+        }
         if notation == DiffNotation::Ascii
             && (self.locals.contains_key("d")
                 || self.names.lookup("d").is_ok()
@@ -106,7 +112,7 @@ impl Eval<'_> {
         }
         let rows = match value.kind {
             Kind::Scalar => 1,
-            Kind::Vector(n) => n as usize,
+            Kind::Vector(n) => n,
             Kind::Quaternion => 4,
             k => return Err(format!("the Jacobian of a {k:?} by a vector")),
         };

@@ -3,7 +3,8 @@
 //! The numerator is a bracketed expression or one name; the denominator `∂x` (or `∂(x)`) one
 //! name. Everything else a reader could take two ways is an error here, never a guess: `∂R(q)/∂q`
 //! (is the application inside?), `∂²f/∂x²` (second derivatives nest: `∂(∂(f)/∂x)/∂x`),
-//! `∂f/∂x²` and `∂f/∂xᵀ` (a power of the derivative, or of x?), `∂/∂x f`.
+//! `∂f/∂x²`, `∂(f)/∂(x)²`, `d(f)/d(x)^2` and `∂f/∂xᵀ` (a power of the derivative, or of x?),
+//! `∂/∂x f`.
 //!
 //! `jacobian(f, q)` takes any expression for q (`jacobian(f, ⟨x y⟩)`); lowering checks that its
 //! entries are distinct symbols.
@@ -125,7 +126,7 @@ impl Parser<'_> {
         let (mut items, span) = self.paren_list(open)?;
         if items.len() != 1 {
             let d = syntax(span, format!("expected one expression in these brackets, found {}", items.len()))
-                .with_label(format!("{what}"));
+                .with_label(what.to_string());
             return Err(self.fail(d));
         }
         let inner = items.pop().unwrap_or_else(|| unreachable!());
@@ -149,7 +150,8 @@ impl Parser<'_> {
         if let Some(t) = self.peek() {
             let attached = !t.space_before
                 && matches!(t.kind, Tok::Super(_) | Tok::Caret | Tok::Transpose | Tok::Overline);
-            if attached && bracketed.is_none() {
+            // `∂(f)/∂(x)²` as much as `∂f/∂x²`: a reader takes either for the second derivative.
+            if attached {
                 let d = syntax(span.to(t.span), "a power or transpose written on the name differentiated by")
                     .with_label("of the derivative, or of the name?")
                     .with_note(format!(
