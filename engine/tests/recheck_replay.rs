@@ -132,6 +132,7 @@ fn every_shipped_derivation_and_example_is_confirmed() {
         ("hypotheses", include_str!("../../docs/examples/hypotheses.versor")),
         ("ascii", include_str!("../../docs/examples/ascii.versor")),
         ("erratum", include_str!("../../docs/examples/erratum.versor")),
+        ("derivatives", include_str!("../../docs/examples/derivatives.versor")),
     ];
     for (name, src) in files {
         let n = recheck_file(name, src);
