@@ -110,9 +110,10 @@ fn polynomials_in_every_notation() {
          (D.5) ∂(7)/∂x = 0\n\
          (D.6) ∂(∂(x^3 y^2)/∂x)/∂y = ∂(∂(x^3 y^2)/∂y)/∂x = 6 x^2 y\n\
          (D.7) ∂(∂(x^4)/∂x)/∂x = 12 x^2\n\
-         (D.8) 2 ∂(x y)/∂x − ∂(x^2)/∂x = 2 y − 2 x\n",
+         (D.8) 2 ∂(x y)/∂x − ∂(x^2)/∂x = 2 y − 2 x\n\
+         (D.9) jacobian(⟨(x^2) y⟩, x) = ∂(⟨(x^2) y⟩)/∂x = ⟨(2 x) 0⟩\n",
     );
-    for label in ["D.1", "D.2", "D.3", "D.4", "D.5", "D.6", "D.7", "D.8"] {
+    for label in ["D.1", "D.2", "D.3", "D.4", "D.5", "D.6", "D.7", "D.8", "D.9"] {
         holds_identically(&r, label);
     }
 }
