@@ -17,6 +17,10 @@
 //!   vector or quaternion `f` (entries in the order the value lists them, scalar first). The
 //!   Jacobian of a matrix by a vector is no matrix: it is an error, which suggests differentiating
 //!   by one component.
+//!
+//! A function body holds no derivative ([`super::func::refused_in_body`]): the body is lowered
+//! with the arguments in place of the parameters, so a derivative there would be of the
+//! substituted body, not of the function.
 
 use super::{L, Lowering};
 use crate::algebra::{Monomial, Poly, Rational, Var};
