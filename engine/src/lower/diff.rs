@@ -17,6 +17,10 @@
 //!   vector or quaternion `f` (entries in the order the value lists them, scalar first). The
 //!   Jacobian of a matrix by a vector is no matrix: it is an error, which suggests differentiating
 //!   by one component.
+//!
+//! A function body holds no derivative ([`super::func::refused_in_body`]): the body is lowered
+//! with the arguments in place of the parameters, so a derivative there would be of the
+//! substituted body, not of the function.
 
 use super::{L, Lowering};
 use crate::algebra::{Monomial, Poly, Rational, Var};
@@ -118,7 +122,8 @@ impl Lowering<'_> {
                 let what = if shape == Shape::Scalar {
                     "it".to_string()
                 } else {
-                    format!("its {}", shape.entry_name(k))
+                    // "its scalar part", "its component 2", "its vector component 1".
+                    format!("its {}", shape.entry_name(k).trim_start_matches("the "))
                 };
                 return not_symbols(self, &format!("{what} is not a symbol"));
             };
@@ -152,8 +157,8 @@ impl Lowering<'_> {
                         self.text(wrt.span)
                     ),
                 )
-                .with_label("a matrix differentiated by a vector")
-                .with_secondary(f.span, format!("{}", shape.article()))
+                .with_label(format!("{} differentiated by a vector", shape.article()))
+                .with_secondary(f.span, shape.article())
                 .with_note("differentiate by one entry at a time (`∂(R)/∂q0`), or by a vector of a vector");
                 self.diags.push(d);
                 return None;
