@@ -37,7 +37,7 @@
 //! let (v, dq, dv) = versor::jacobians::rotate_unit_with_jacobians(q, [1.0, 0.0, 0.0]);
 //! // A third of a turn about (1, 1, 1): x goes to y.
 //! assert!((v[1] - 1.0).abs() < 1e-15 && v[0].abs() < 1e-15);
-//! 
+//!
 //! assert_eq!(dq.len(), 3);
 //! ```
 
@@ -135,7 +135,9 @@ pub mod na {
     }
 
     /// [`super::rotation_unit_with_jacobian`] on nalgebra types: `(R, [∂R/∂w, ∂R/∂x, ∂R/∂y, ∂R/∂z])`.
-    pub fn rotation_unit_with_jacobian<T: RealField + Copy>(q: &Quaternion<T>) -> (Matrix3<T>, [Matrix3<T>; 4]) {
+    pub fn rotation_unit_with_jacobian<T: RealField + Copy>(
+        q: &Quaternion<T>,
+    ) -> (Matrix3<T>, [Matrix3<T>; 4]) {
         let (r, d) = super::rotation_unit_with_jacobian(wxyz(q));
         (m3(r), d.map(m3))
     }

@@ -285,11 +285,7 @@ pub fn translate_all(prog: &Program, roots: &[Id], inputs: &[(Var, String)]) -> 
                 }
                 out.into_iter().collect::<Option<Vec<_>>>()?
             }
-            Op::Div(..)
-            | Op::Inverse(_)
-            | Op::Det(_)
-            | Op::LinearMap { .. }
-            | Op::Derive(..) => {
+            Op::Div(..) | Op::Inverse(_) | Op::Det(_) | Op::LinearMap { .. } | Op::Derive(..) => {
                 return None;
             }
         };

@@ -66,7 +66,11 @@ pub fn values(slp: &Slp, inputs: &[(Var, String)]) -> Vec<(Poly, Poly)> {
 /// and product rules over exact polynomials. This shares nothing with how the Jacobian entries
 /// were derived (the polynomials' own derivative) or built, so an error in either shows here.
 /// Programs that divide are refused (`Err(None)`); otherwise the first check that fails.
-pub fn derivatives(slp: &Slp, inputs: &[(Var, String)], checks: &[(usize, usize, Var)]) -> Result<(), Option<usize>> {
+pub fn derivatives(
+    slp: &Slp,
+    inputs: &[(Var, String)],
+    checks: &[(usize, usize, Var)],
+) -> Result<(), Option<usize>> {
     let vals = values(slp, inputs);
     if vals.iter().any(|(_, d)| d != &Poly::one()) {
         return Err(None);

@@ -205,8 +205,19 @@ impl Parse for KernelArgs {
 }
 
 /// The argument names.
-const ARGUMENTS: &[&str] =
-    &["claim", "branches", "derivation", "form", "layout", "jacobian", "real", "real_ord", "real_trig", "bind", "limits"];
+const ARGUMENTS: &[&str] = &[
+    "claim",
+    "branches",
+    "derivation",
+    "form",
+    "layout",
+    "jacobian",
+    "real",
+    "real_ord",
+    "real_trig",
+    "bind",
+    "limits",
+];
 
 /// Every spelling `form = "…"` accepts, as the error for an unknown one lists them.
 pub(crate) const FORM_NAMES: &[&str] =

@@ -112,7 +112,10 @@ pub(crate) fn generate(
     if !matches!(shape, Shape::Scalar | Shape::Vector(_) | Shape::Quaternion | Shape::MAT3) {
         return Err(errs.at(
             ctx.key.span(),
-            format!("a Jacobian kernel differentiates scalars, vectors, quaternions and 3×3 matrices, not {}", shape.article()),
+            format!(
+                "a Jacobian kernel differentiates scalars, vectors, quaternions and 3×3 matrices, not {}",
+                shape.article()
+            ),
         ));
     }
     // The parameters to differentiate by.
@@ -132,7 +135,9 @@ pub(crate) fn generate(
         if ctx.wrt[..k].iter().any(|(q, _)| q == p) {
             return Err(errs.at(p.span(), format!("`{p}` is named twice in `jacobian`")));
         }
-        if input.angle.is_some() || !matches!(input.shape, Shape::Scalar | Shape::Vector(_) | Shape::Quaternion) {
+        if input.angle.is_some()
+            || !matches!(input.shape, Shape::Scalar | Shape::Vector(_) | Shape::Quaternion)
+        {
             return Err(errs.at(
                 p.span(),
                 format!(
@@ -238,8 +243,9 @@ pub(crate) fn generate(
     // derivatives of the value *as written* (what this program computes).
     let as_written = match (claim.lhs_node, blocks.iter().all(|b| b.claim.is_some())) {
         (Some(lhs), true) if claim.lhs.den.as_constant().is_some_and(|d| d.is_one()) => {
-            let roots: Vec<crate::typed::Id> =
-                std::iter::once(lhs).chain(blocks.iter().filter_map(|b| b.claim.as_ref()?.last_rhs_node)).collect();
+            let roots: Vec<crate::typed::Id> = std::iter::once(lhs)
+                .chain(blocks.iter().filter_map(|b| b.claim.as_ref()?.last_rhs_node))
+                .collect();
             structural::translate_all(&r.prog, &roots, &named).map(|slp| {
                 let (entries, checks, nests) = layout_entries(&claim.lhs.num, &value_out, shape, &blocks);
                 Candidate { slp, entries, checks, nests, written: true }
@@ -262,14 +268,24 @@ pub(crate) fn generate(
                     };
                     if let Some(b) = blocks.iter().find(|b| b.claim.is_none()) {
                         format!("`{}` has no claim (name one for every parameter, or none)", b.input.ident)
-                    } else if let Some(c) = blocks.iter().filter_map(|b| b.claim.as_ref()).find(|c| untranslatable(c.last_rhs_node)) {
-                        format!("({})'s last right side uses an operation that has no program as written (a definition by `such that`, a division, an inverse)", c.label)
+                    } else if let Some(c) = blocks
+                        .iter()
+                        .filter_map(|b| b.claim.as_ref())
+                        .find(|c| untranslatable(c.last_rhs_node))
+                    {
+                        format!(
+                            "({})'s last right side uses an operation that has no program as written (a definition by `such that`, a division, an inverse)",
+                            c.label
+                        )
                     } else {
                         format!("({})'s left side has no program as written, or divides", claim.label)
                     }
                 }
                 Some(w) => match exact(&w, &named) {
-                    Err(k) => format!("output {k} of the program as written is not the derivative of ({})'s left side as written", claim.label),
+                    Err(k) => format!(
+                        "output {k} of the program as written is not the derivative of ({})'s left side as written",
+                        claim.label
+                    ),
                     Ok(()) => unreachable!(),
                 },
             };
