@@ -22,7 +22,19 @@ use versor::RealOrd; // Real + comparisons + sqrt
 )]
 pub fn quaternion_from_rotation<T: RealOrd>(m: [[T; 3]; 3]) -> [T; 4];
 
+#[versor::kernel(
+    derivation = "versor:jacobians",
+    claim = "(JA.20)",
+    form = "unit",
+    jacobian = [q = "(JA.21)", v = "(JA.22)"]
+)]
+pub fn rotate_unit_with_jacobians<T: Real>(q: [T; 4], v: [T; 3]) -> ([T; 3], [[T; 4]; 3], [[T; 3]; 3]);
+
 fn main() {
+    // ∂/∂v of the rotated vector is the rotation matrix; at q = 1, ∂/∂q0 is 2 (𝐪 × v) = 0.
+    let (r, dq, dv) = rotate_unit_with_jacobians([1.0f64, 0.0, 0.0, 0.0], [1.0, 2.0, 3.0]);
+    assert_eq!((r, dv), ([1.0, 2.0, 3.0], [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]));
+    assert_eq!([dq[0][0], dq[1][0], dq[2][0]], [0.0; 3]);
     // q = (½, ½, ½, ½): the rotation by 120° about (1, 1, 1), x ↦ y ↦ z ↦ x.
     let r = rotation([0.5f64; 4]);
     assert_eq!(r, [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
