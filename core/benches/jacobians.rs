@@ -103,69 +103,61 @@ fn bench(c: &mut Criterion) {
         .sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(2));
-    g.bench_function("rotate_unit_with_jacobians", |b| {
-        b.iter(|| {
-            for (q, v) in quats.iter().zip(&vecs) {
-                black_box(jacobians::rotate_unit_with_jacobians(black_box(*q), black_box(*v)));
-            }
-        })
+    // Outputs go to a slice and the inputs are black-boxed as slices (as in the other benches):
+    // a black box per element would dominate kernels of a few nanoseconds.
+    macro_rules! over {
+        ($name:literal, $a:expr, $b:expr, $out:expr, $f:expr) => {{
+            let mut out = $out;
+            g.bench_function($name, |bench| {
+                bench.iter(|| {
+                    for ((o, a), b) in black_box(&mut out).iter_mut().zip(black_box(&$a)).zip(black_box(&$b))
+                    {
+                        *o = $f(*a, *b);
+                    }
+                })
+            });
+            black_box(&out);
+        }};
+    }
+    let rev: Vec<[f64; 4]> = quats.iter().rev().copied().collect();
+    let na_rev: Vec<UnitQuaternion<f64>> = na_q.iter().rev().copied().collect();
+    let jac3 = vec![([0.0; 3], [[0.0; 4]; 3], [[0.0; 3]; 3]); n];
+    over!("rotate_unit_with_jacobians", quats, vecs, jac3.clone(), jacobians::rotate_unit_with_jacobians);
+    over!("rotate_unit_value_only", quats, vecs, vec![[0.0; 3]; n], versor::rotate::rotate_unit);
+    over!(
+        "nalgebra_rotate_value_only",
+        na_q,
+        na_v,
+        vec![Vector3::zeros(); n],
+        |q: UnitQuaternion<f64>, v| q * v
+    );
+    over!("rotate_unit_by_dual_numbers", quats, vecs, jac3.clone(), rotate_by_duals);
+    over!("rotate_with_jacobians", quats, vecs, jac3, jacobians::rotate_with_jacobians);
+    over!(
+        "mul_with_jacobians",
+        quats,
+        rev,
+        vec![([0.0; 4], [[0.0; 4]; 4], [[0.0; 4]; 4]); n],
+        jacobians::mul_with_jacobians
+    );
+    over!("nalgebra_mul_value_only", na_q, na_rev, vec![UnitQuaternion::identity(); n], |a, b| a * b);
+    over!(
+        "rotation_unit_with_jacobian",
+        quats,
+        quats,
+        vec![([[0.0; 3]; 3], [[[0.0; 3]; 3]; 4]); n],
+        |q, _| jacobians::rotation_unit_with_jacobian(q)
+    );
+    over!("rotation_unit_value_only", quats, quats, vec![[[0.0; 3]; 3]; n], |q, _| {
+        versor::kernels::rotation_unit(q)
     });
-    g.bench_function("rotate_unit_value_only", |b| {
-        b.iter(|| {
-            for (q, v) in quats.iter().zip(&vecs) {
-                black_box(versor::rotate::rotate_unit(black_box(*q), black_box(*v)));
-            }
-        })
-    });
-    g.bench_function("nalgebra_rotate_value_only", |b| {
-        b.iter(|| {
-            for (q, v) in na_q.iter().zip(&na_v) {
-                black_box(black_box(q) * black_box(v));
-            }
-        })
-    });
-    g.bench_function("rotate_unit_by_dual_numbers", |b| {
-        b.iter(|| {
-            for (q, v) in quats.iter().zip(&vecs) {
-                black_box(rotate_by_duals(black_box(*q), black_box(*v)));
-            }
-        })
-    });
-    g.bench_function("rotate_with_jacobians", |b| {
-        b.iter(|| {
-            for (q, v) in quats.iter().zip(&vecs) {
-                black_box(jacobians::rotate_with_jacobians(black_box(*q), black_box(*v)));
-            }
-        })
-    });
-    g.bench_function("mul_with_jacobians", |b| {
-        b.iter(|| {
-            for (q, p) in quats.iter().zip(quats.iter().rev()) {
-                black_box(jacobians::mul_with_jacobians(black_box(*q), black_box(*p)));
-            }
-        })
-    });
-    g.bench_function("nalgebra_mul_value_only", |b| {
-        b.iter(|| {
-            for (q, p) in na_q.iter().zip(na_q.iter().rev()) {
-                black_box(black_box(q.quaternion()) * black_box(p.quaternion()));
-            }
-        })
-    });
-    g.bench_function("rotation_unit_with_jacobian", |b| {
-        b.iter(|| {
-            for q in &quats {
-                black_box(jacobians::rotation_unit_with_jacobian(black_box(*q)));
-            }
-        })
-    });
-    g.bench_function("nalgebra_rotation_value_only", |b| {
-        b.iter(|| {
-            for q in &na_q {
-                black_box(black_box(q).to_rotation_matrix());
-            }
-        })
-    });
+    over!(
+        "nalgebra_rotation_value_only",
+        na_q,
+        na_q,
+        vec![nalgebra::Rotation3::identity(); n],
+        |q: UnitQuaternion<f64>, _| q.to_rotation_matrix()
+    );
     g.finish();
 }
 

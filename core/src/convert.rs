@@ -1,5 +1,6 @@
 //! The kernels on the types of nalgebra, glam and mint, both ways: quaternion → matrix, matrix →
-//! quaternion, quaternion and vector → vector, one at a time or over slices.
+//! quaternion, quaternion and vector → vector, angles → quaternion or matrix and back, one at a
+//! time or over slices.
 //!
 //! The kernels take and return plain arrays in one convention (scalar-first `[w, x, y, z]`,
 //! matrices as rows). The libraries do not agree with it or with each other: glam and nalgebra
@@ -34,7 +35,7 @@
 //! (or a unit quaternion) is one up to rounding.
 
 use crate::batch::LengthMismatch;
-use crate::{Real, RealOrd, kernels, rotate, transpose};
+use crate::{Real, RealOrd, RealTrig, angles, kernels, rotate, transpose};
 
 /// A quaternion type: how its components map to the kernels' scalar-first `[w, x, y, z]`.
 pub trait QuatLike: Copy {
@@ -203,6 +204,61 @@ pub fn rotate_unit<Q: QuatLike, V: Vec3Like<Scalar = Q::Scalar>>(q: Q, v: V) -> 
 #[inline]
 pub fn rotate<Q: QuatLike, V: Vec3Like<Scalar = Q::Scalar>>(q: Q, v: V) -> V {
     V::from_xyz(rotate::rotate(q.to_wxyz(), v.to_xyz()))
+}
+
+/// The quaternion of roll-pitch-yaw (ZYX) angles in radians ([`angles::euler_zyx_to_quaternion`]):
+/// `let q: glam::Quat = convert::quaternion_from_euler_zyx(roll, pitch, yaw)` is glam's
+/// `Quat::from_euler(EulerRot::ZYX, yaw, pitch, roll)` (glam takes yaw first).
+#[inline]
+pub fn quaternion_from_euler_zyx<Q: QuatLike>(roll: Q::Scalar, pitch: Q::Scalar, yaw: Q::Scalar) -> Q
+where
+    Q::Scalar: RealTrig,
+{
+    Q::from_wxyz(angles::euler_zyx_to_quaternion(roll, pitch, yaw))
+}
+
+/// The matrix `Rz(yaw) Ry(pitch) Rx(roll)` of roll-pitch-yaw angles in radians
+/// ([`angles::rotation_from_euler_zyx`]), in any matrix type.
+#[inline]
+pub fn rotation_from_euler_zyx<M: Mat3Like>(roll: M::Scalar, pitch: M::Scalar, yaw: M::Scalar) -> M
+where
+    M::Scalar: RealTrig,
+{
+    M::from_row_arrays(angles::rotation_from_euler_zyx(roll, pitch, yaw))
+}
+
+/// The roll, pitch and yaw (ZYX, radians) of a unit quaternion ([`angles::quaternion_to_euler_zyx`]).
+#[inline]
+pub fn euler_zyx<Q: QuatLike>(q: Q) -> [Q::Scalar; 3]
+where
+    Q::Scalar: RealTrig,
+{
+    angles::quaternion_to_euler_zyx(q.to_wxyz())
+}
+
+/// The quaternion of the rotation by `angle` (radians) about `axis` ([`angles::axis_angle_to_quaternion`];
+/// a unit quaternion when `axis` is a unit vector, which nothing checks): glam's
+/// `Quat::from_axis_angle(axis, angle)`.
+#[inline]
+pub fn quaternion_from_axis_angle<V: Vec3Like, Q: QuatLike<Scalar = V::Scalar>>(
+    axis: V,
+    angle: V::Scalar,
+) -> Q
+where
+    V::Scalar: RealTrig,
+{
+    Q::from_wxyz(angles::axis_angle_to_quaternion(axis.to_xyz(), angle))
+}
+
+/// The matrix of the rotation by `angle` (radians) about the **unit** `axis`
+/// ([`angles::rotation_from_axis_angle`]; wrong for a non-unit axis): glam's
+/// `Mat3::from_axis_angle(axis, angle)`.
+#[inline]
+pub fn rotation_from_axis_angle<V: Vec3Like, M: Mat3Like<Scalar = V::Scalar>>(axis: V, angle: V::Scalar) -> M
+where
+    V::Scalar: RealTrig,
+{
+    M::from_row_arrays(angles::rotation_from_axis_angle(axis.to_xyz(), angle))
 }
 
 #[inline(always)]

@@ -413,3 +413,36 @@ fn mutated_angle_claims_generate_no_kernel() {
     std::fs::remove_dir_all(&dir).ok();
     assert!(refused_count >= 10, "{refused_count} mutants");
 }
+
+/// The angle kernels on glam's types through `versor::convert` (glam stores quaternions scalar
+/// last and matrices by columns; the conversions must get both right).
+#[test]
+fn the_glam_versions_agree_with_glam() {
+    use glam::{DMat3, DQuat, DVec3, EulerRot, Mat3, Quat};
+    use versor::convert;
+    let mut rng = versor_tests::Rng::new(21);
+    for _ in 0..200 {
+        let (roll, pitch, yaw) = (rng.range(-3.1, 3.1), rng.range(-1.5, 1.5), rng.range(-3.1, 3.1));
+        let q: DQuat = convert::quaternion_from_euler_zyx(roll, pitch, yaw);
+        let g = DQuat::from_euler(EulerRot::ZYX, yaw, pitch, roll);
+        assert!(q.abs_diff_eq(g, 1e-14) || q.abs_diff_eq(-g, 1e-14), "{q:?} vs {g:?}");
+        let m: DMat3 = convert::rotation_from_euler_zyx(roll, pitch, yaw);
+        assert!(m.abs_diff_eq(DMat3::from_euler(EulerRot::ZYX, yaw, pitch, roll), 1e-14), "{m:?}");
+        let [r, p, y] = convert::euler_zyx(q);
+        let (gy, gp, gr) = g.to_euler(EulerRot::ZYX);
+        assert!((r - gr).abs() < 1e-12 && (p - gp).abs() < 1e-12 && (y - gy).abs() < 1e-12);
+        // f32 too.
+        let qf: Quat = convert::quaternion_from_euler_zyx(roll as f32, pitch as f32, yaw as f32);
+        let gf = Quat::from_euler(EulerRot::ZYX, yaw as f32, pitch as f32, roll as f32);
+        assert!(qf.abs_diff_eq(gf, 1e-6) || qf.abs_diff_eq(-gf, 1e-6));
+
+        let axis = DVec3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
+        let angle = rng.range(-3.1, 3.1);
+        let qa: DQuat = convert::quaternion_from_axis_angle(axis, angle);
+        assert!(qa.abs_diff_eq(DQuat::from_axis_angle(axis, angle), 1e-14), "{qa:?}");
+        let ma: DMat3 = convert::rotation_from_axis_angle(axis, angle);
+        assert!(ma.abs_diff_eq(DMat3::from_axis_angle(axis, angle), 1e-14), "{ma:?}");
+        let mf: Mat3 = convert::rotation_from_axis_angle(axis.as_vec3(), angle as f32);
+        assert!(mf.abs_diff_eq(Mat3::from_axis_angle(axis.as_vec3(), angle as f32), 1e-5));
+    }
+}

@@ -15,6 +15,7 @@ const CHECKED_IN: &[(&str, &str)] = &[
     ("docs/derivations/euler-zyx-angles.html", include_str!("../../docs/derivations/euler-zyx-angles.html")),
     ("docs/derivations/facts.html", include_str!("../../docs/derivations/facts.html")),
     ("docs/derivations/forms.html", include_str!("../../docs/derivations/forms.html")),
+    ("docs/derivations/jacobians.html", include_str!("../../docs/derivations/jacobians.html")),
     ("docs/derivations/rotate-vector.html", include_str!("../../docs/derivations/rotate-vector.html")),
     ("docs/derivations/shepperd.html", include_str!("../../docs/derivations/shepperd.html")),
     ("docs/derivations/sola.html", include_str!("../../docs/derivations/sola.html")),
