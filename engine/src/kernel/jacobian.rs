@@ -337,14 +337,21 @@ pub(crate) fn generate(
         format!(" Returns `(value, {})`.", names.join(", ")),
         format!(
             " Jacobians: each is the exact partial derivative of the polynomial this function computes for the value, as a function of the parameters' raw components, every component independent{}.",
-            if plan.computes == Computes::Reduced {
-                " — for form \"unit\" that is the polynomial reduced modulo the unit norm, which equals the claim's left side only where the unit norm holds, so this is its derivative in ℝ⁴, not a derivative along the sphere and not that of the homogeneous form"
-            } else {
-                ""
+            match (plan.computes, written) {
+                (Computes::Reduced, false) => " — for form \"unit\" that is the polynomial reduced modulo the unit norm, which equals the claim's left side only where the unit norm holds, so this is its derivative in ℝ⁴, not a derivative along the sphere and not that of the homogeneous form",
+                (Computes::Reduced, true) => " — for form \"unit\" that is the claim's left side as written, which equals its right side only where the unit norm holds, so this is its derivative in ℝ⁴, not a derivative along the sphere and not that of the homogeneous form",
+                _ => "",
             }
         ),
         " They are re-checked exactly twice: against the derivatives of the verified entries, and by forward differentiation of this program (sum and product rules, node by node).".to_string(),
     ];
+    if written {
+        let used: Vec<String> = blocks
+            .iter()
+            .filter_map(|b| b.claim.as_ref().map(|c| format!("∂value/∂{} as ({})'s last right side", b.input.ident, c.label)))
+            .collect();
+        extra.push(format!(" Computed as written: the value as ({})'s left side, {}.", claim.label, used.join(", ")));
+    }
     for (b, name) in blocks.iter().zip(&names) {
         let layout = if shape == Shape::MAT3 {
             format!("`J[j]` is the matrix ∂value/∂{}ⱼ (rows)", b.input.ident)
