@@ -348,9 +348,17 @@ pub(crate) fn generate(
     if written {
         let used: Vec<String> = blocks
             .iter()
-            .filter_map(|b| b.claim.as_ref().map(|c| format!("∂value/∂{} as ({})'s last right side", b.input.ident, c.label)))
+            .filter_map(|b| {
+                b.claim
+                    .as_ref()
+                    .map(|c| format!("∂value/∂{} as ({})'s last right side", b.input.ident, c.label))
+            })
             .collect();
-        extra.push(format!(" Computed as written: the value as ({})'s left side, {}.", claim.label, used.join(", ")));
+        extra.push(format!(
+            " Computed as written: the value as ({})'s left side, {}.",
+            claim.label,
+            used.join(", ")
+        ));
     }
     for (b, name) in blocks.iter().zip(&names) {
         let layout = if shape == Shape::MAT3 {
