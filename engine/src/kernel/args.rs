@@ -47,6 +47,9 @@ impl Form {
     }
 }
 
+/// One entry of `jacobian = [...]`: the parameter, and the claim stating its Jacobian if named.
+pub type JacobianParam = (syn::Ident, Option<syn::LitStr>);
+
 /// The macro's arguments: `claim = "(A.38)"` or `branches = ["(S.20)", …]`, optionally
 /// `derivation = "path"`, `form = "unit"`, `layout = "column-major"`, `real = path::Trait`,
 /// `real_ord = path::Trait`, `real_trig = path::Trait`, `bind(axis = "𝐧", angle = "θ")`,
@@ -69,7 +72,7 @@ pub struct KernelArgs {
     /// `jacobian = [q = "(JA.2)", v]`: the parameters to differentiate by, each optionally with
     /// the claim whose right side states that Jacobian in a form to compute; the kernel returns
     /// the value and one Jacobian per parameter (`kernel/jacobian.rs`).
-    pub jacobian: Option<(syn::Ident, Vec<(syn::Ident, Option<syn::LitStr>)>)>,
+    pub jacobian: Option<(syn::Ident, Vec<JacobianParam>)>,
     pub limits: Vec<(syn::Ident, syn::LitInt)>,
 }
 

@@ -41,7 +41,7 @@ use crate::value::Shape;
 pub(crate) struct Context<'a> {
     pub func: &'a syn::ForeignItemFn,
     pub key: &'a syn::Ident,
-    pub wrt: &'a [(syn::Ident, Option<syn::LitStr>)],
+    pub wrt: &'a [super::args::JacobianParam],
     pub form: Form,
     pub limits: &'a Limits,
     pub derivation: &'a str,
@@ -59,12 +59,16 @@ struct Block<'i> {
     claim: Option<Claim>,
 }
 
+/// Output k must be the derivative of value output i by the variable: what the forward
+/// re-check checks.
+type Check = (usize, usize, Var);
+
 /// A program for the value and its Jacobians, the exact entries it must compute, and how the
 /// forward re-check relates them.
 struct Candidate {
     slp: crate::codegen::slp::Slp,
     entries: Vec<Poly>,
-    checks: Vec<(usize, usize, Var)>,
+    checks: Vec<Check>,
     nests: Vec<Nest>,
     /// Computed as written in the claims (the value's left side, the Jacobians' right sides).
     written: bool,
@@ -429,7 +433,7 @@ fn layout_entries(
     value_out: &Output,
     shape: Shape,
     blocks: &[Block],
-) -> (Vec<Poly>, Vec<(usize, usize, Var)>, Vec<Nest>) {
+) -> (Vec<Poly>, Vec<Check>, Vec<Nest>) {
     let n = value.len();
     let mut entries = value.to_vec();
     let mut checks = Vec::new();
