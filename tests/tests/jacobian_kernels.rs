@@ -3,6 +3,9 @@
 //! without `jacobian`), against central finite differences, at edge inputs, and the contract
 //! of the macro: what it refuses.
 
+// Index loops over rows and columns read as the matrices they walk.
+#![allow(clippy::needless_range_loop)]
+
 use versor::jacobians::{
     mul_with_jacobians, rotate_unit_with_jacobians, rotate_with_jacobians, rotation_unit_with_jacobian,
     rotation_with_jacobian,
