@@ -29,13 +29,14 @@ const N_KERNEL: usize = 10_000;
 /// Relative tolerance of the numeric cross-checks in f64 (results are O(1)…O(64)).
 const TOL: f64 = 1e-12;
 
-const FILES: [&str; 10] = [
+const FILES: [&str; 11] = [
     "axis-angle-angles.versor",
     "axis-angle.versor",
     "euler-zyx-angles.versor",
     "euler-zyx.versor",
     "facts.versor",
     "forms.versor",
+    "jacobians.versor",
     "rotate-vector.versor",
     "shepperd.versor",
     "sola.versor",
@@ -270,6 +271,34 @@ const VERDICTS: &[(&str, Spec)] = &[
             ("S.22", &[&["S.9", "S.19"]]),
             ("S.23", &[&["S.9", "S.19"]]),
             ("S.24", &[&[]]),
+        ],
+    ),
+    (
+        "jacobians.versor",
+        &[
+            ("JA.1", &[&[], &[]]),
+            ("JA.2", &[&[]]),
+            ("JA.3", &[&[]]),
+            ("JA.2a", &[&[]]),
+            ("JA.3a", &[&[], &[]]),
+            ("JA.4", &[&[], &[]]),
+            ("JA.5", &[&[]]),
+            ("JA.6", &[&[]]),
+            ("JA.7", &[&[]]),
+            ("JA.8", &[&[]]),
+            ("JA.9", &[&[]]),
+            ("JA.10", &[&[]]),
+            ("JA.11", &[&[]]),
+            ("JA.12", &[&[]]),
+            ("JA.13", &[&[]]),
+            ("JA.15", &[&["JA.14"]]),
+            ("JA.16", &[&[]]),
+            ("JA.17", &[&[]]),
+            ("JA.18", &[&[], &[]]),
+            ("JA.19", &[&[]]),
+            ("JA.20", &[&[], &["JA.14"]]),
+            ("JA.21", &[&[]]),
+            ("JA.22", &[&[]]),
         ],
     ),
 ];
