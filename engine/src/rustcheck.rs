@@ -356,6 +356,14 @@ pub fn check(
         )
         .into());
     }
+    if let Some((key, _)) = &args.jacobian {
+        return Err(syn::Error::new(
+            key.span(),
+            "`#[verify]` does not check Jacobians: it proves a function's value against its claim; \
+             a value with its Jacobians is generated, and re-checked, by `#[kernel(…, jacobian = [...])]`",
+        )
+        .into());
+    }
     for (what, t) in [
         ("layout", args.layout.as_ref().map(|l| l.span())),
         ("real", args.real.as_ref().map(|r| r.span())),

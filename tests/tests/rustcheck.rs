@@ -28,11 +28,23 @@ fn generated_kernels_prove_against_their_own_claims() {
     let mut proved = 0;
     let mut pivoting = 0;
     let mut angles = 0;
+    let mut jacobians = 0;
     for (source, base) in versor_cli::docgen::kernel_sources() {
         for (name, args, _) in versor_engine::kernel::declared_kernels(source).unwrap() {
             let args_text = args.to_string();
             if args_text.contains("branches") {
                 pivoting += 1; // pivoting kernels take square roots: not straight-line code
+                continue;
+            }
+            if args_text.contains("jacobian") {
+                // The checker proves values, not Jacobians: it refuses the argument, never
+                // checks the value and ignores the rest.
+                let k = versor_engine::kernel::generate(args.clone(), item_of(source, &name), base)
+                    .unwrap_or_else(|e| panic!("{name}: {}", e.error));
+                let text = versor_engine::kernel::pretty(&k.item).unwrap();
+                let e = check_item(&args_text, &text).err().unwrap_or_default();
+                assert!(e.contains("does not check Jacobians"), "{name}: {e}");
+                jacobians += 1;
                 continue;
             }
             let k = versor_engine::kernel::generate(args.clone(), item_of(source, &name), base)
@@ -63,10 +75,11 @@ fn generated_kernels_prove_against_their_own_claims() {
         }
     }
     eprintln!(
-        "round trip: {proved} generated kernels proved, {pivoting} pivoting and {angles} angle kernels skipped"
+        "round trip: {proved} generated kernels proved, {pivoting} pivoting, {angles} angle and {jacobians} Jacobian kernels skipped"
     );
     assert!(proved >= 5, "{proved}");
     assert_eq!(angles, 4, "the four angle kernels of core/src/angles.rs");
+    assert_eq!(jacobians, 5, "the five kernels of core/src/jacobians.rs");
 }
 
 fn item_of(source: &str, name: &str) -> proc_macro2::TokenStream {
