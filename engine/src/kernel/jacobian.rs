@@ -111,10 +111,9 @@ pub(crate) fn generate(
     plan: &Plan,
     scalar: &Scalar,
 ) -> Result<Kernel, KernelError> {
-    let errs = ctx.errs;
     let shape = plan.entries.shape;
     if !matches!(shape, Shape::Scalar | Shape::Vector(_) | Shape::Quaternion | Shape::MAT3) {
-        return Err(errs.at(
+        return Err(ctx.errs.at(
             ctx.key.span(),
             format!(
                 "a Jacobian kernel differentiates scalars, vectors, quaternions and 3×3 matrices, not {}",
@@ -122,7 +121,51 @@ pub(crate) fn generate(
             ),
         ));
     }
-    // The parameters to differentiate by.
+    let blocks = blocks(ctx, r, sig, shape)?;
+    let value = polynomial_value(ctx, claim, plan)?;
+    let value_out = result_type(ctx, sig, shape, &blocks)?;
+    let input_vars: Vec<Var> = sig.inputs.iter().flat_map(|i| i.vars.clone()).collect();
+    let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
+    let setup = Setup { shape, blocks, value, value_out, named };
+    let Candidate { slp, nests, written, .. } = program(ctx, r, claim, &setup)?;
+    let ops = slp.op_count();
+    let all = bound::absolute_error_in_u(&slp);
+    let (locals, bind) = signature::bindings(&sig.inputs, &setup.named, None);
+    let body = emit::body(&slp, &locals, scalar, &Output::Nested(Nest::Tuple(nests)));
+    let lines = doc_lines(ctx, r, claim, sig, plan, &setup, ops, &all, written);
+    let item = super::function_item(ctx.func, &lines, ctx.track.clone(), quote!(#(#bind)* #body));
+    Ok(Kernel {
+        name: ctx.func.sig.ident.to_string(),
+        item,
+        ops,
+        form: ctx.form,
+        claim: claim.label.clone(),
+        derivation: ctx.derivation.to_string(),
+        hypotheses: plan.hypotheses.clone(),
+        error_bounds: all,
+    })
+}
+
+/// What every step after the signature works from.
+struct Setup<'i> {
+    shape: Shape,
+    blocks: Vec<Block<'i>>,
+    /// The value's entries as the form computes them, polynomials.
+    value: Vec<Poly>,
+    value_out: Output,
+    /// The program's inputs, in parameter order.
+    named: Vec<(Var, String)>,
+}
+
+/// The parameters to differentiate by, each with the Rust type its Jacobian has and the claim
+/// named for it.
+fn blocks<'i>(
+    ctx: &Context,
+    r: &Replay,
+    sig: &'i Signature,
+    shape: Shape,
+) -> Result<Vec<Block<'i>>, KernelError> {
+    let errs = ctx.errs;
     let mut blocks: Vec<Block> = Vec::new();
     for (k, (p, claim_lit)) in ctx.wrt.iter().enumerate() {
         let Some(input) = sig.inputs.iter().find(|i| i.ident == *p) else {
@@ -165,8 +208,13 @@ pub(crate) fn generate(
         };
         blocks.push(Block { input, dims, claim });
     }
-    // The value's entries must be polynomials: a derivative of a quotient is another quotient,
-    // and the forward re-check below reads programs that do not divide.
+    Ok(blocks)
+}
+
+/// The form's entries over their constant denominator: a derivative of a quotient is another
+/// quotient, and the forward re-check reads programs that do not divide.
+fn polynomial_value(ctx: &Context, claim: &Claim, plan: &Plan) -> Result<Vec<Poly>, KernelError> {
+    let errs = ctx.errs;
     let Some(c) = plan.entries.den.as_constant().and_then(|c| c.recip()) else {
         return Err(errs.at(
             ctx.key.span(),
@@ -179,9 +227,17 @@ pub(crate) fn generate(
         ));
     };
     let value: Vec<Poly> = plan.entries.num.iter().map(|p| p.scale(&c)).collect();
-    let n = value.len();
+    Ok(value)
+}
 
-    // The return type: (value, J₁, J₂, …).
+/// The return type `(value, J₁, J₂, …)`: the value's output kind, and each Jacobian's type.
+fn result_type(
+    ctx: &Context,
+    sig: &Signature,
+    shape: Shape,
+    blocks: &[Block],
+) -> Result<Output, KernelError> {
+    let errs = ctx.errs;
     let syn::Type::Tuple(ret) = &sig.ret else {
         let want: Vec<String> = std::iter::once(type_text(&dims_of(shape)))
             .chain(blocks.iter().map(|b| type_text(&b.dims)))
@@ -225,8 +281,16 @@ pub(crate) fn generate(
             ));
         }
     }
-    let input_vars: Vec<Var> = sig.inputs.iter().flat_map(|i| i.vars.clone()).collect();
-    let named: Vec<(Var, String)> = input_vars.iter().map(|v| (*v, r.var_name(*v).to_string())).collect();
+    Ok(value_out)
+}
+
+/// The program: expanded, or as the claims write it when that re-checks and is cheaper; the
+/// chosen one re-checked exactly and within `max_kernel_ops`.
+fn program(ctx: &Context, r: &Replay, claim: &Claim, setup: &Setup) -> Result<Candidate, KernelError> {
+    let errs = ctx.errs;
+    let Setup { shape, blocks, value, value_out, named } = setup;
+    let (shape, named) = (*shape, named.as_slice());
+    let input_vars: Vec<Var> = named.iter().map(|(v, _)| *v).collect();
     let provided = |entries: &[Poly]| -> Result<(), KernelError> {
         match entries.iter().flat_map(|p| p.vars()).find(|v| !input_vars.contains(v)) {
             Some(v) => Err(errs.at(
@@ -238,9 +302,9 @@ pub(crate) fn generate(
     };
 
     // The expanded candidate: the form's entries and their derivatives, built together.
-    let (entries, checks, nests) = layout_entries(&value, &value_out, shape, &blocks);
+    let (entries, checks, nests) = layout_entries(value, value_out, shape, blocks);
     provided(&entries)?;
-    let slp = build::build(&named, &entries, &Poly::one()).map_err(|m| errs.at(ctx.func.sig.span(), m))?;
+    let slp = build::build(named, &entries, &Poly::one()).map_err(|m| errs.at(ctx.func.sig.span(), m))?;
     let expanded = Candidate { slp, entries, checks, nests, written: false };
     // As written: the value's left side and each Jacobian claim's right side, translated
     // together so that what they share is computed once; the Jacobians must be the exact
@@ -250,8 +314,8 @@ pub(crate) fn generate(
             let roots: Vec<crate::typed::Id> = std::iter::once(lhs)
                 .chain(blocks.iter().filter_map(|b| b.claim.as_ref()?.last_rhs_node))
                 .collect();
-            structural::translate_all(&r.prog, &roots, &named).map(|slp| {
-                let (entries, checks, nests) = layout_entries(&claim.lhs.num, &value_out, shape, &blocks);
+            structural::translate_all(&r.prog, &roots, named).map(|slp| {
+                let (entries, checks, nests) = layout_entries(&claim.lhs.num, value_out, shape, blocks);
                 Candidate { slp, entries, checks, nests, written: true }
             })
         }
@@ -259,7 +323,7 @@ pub(crate) fn generate(
     };
     let named_claims = blocks.iter().any(|b| b.claim.is_some());
     let chosen = match as_written {
-        Some(w) if exact(&w, &named).is_ok() => {
+        Some(w) if exact(&w, named).is_ok() => {
             if w.slp.op_count().total() <= expanded.slp.op_count().total() { w } else { expanded }
         }
         w if named_claims => {
@@ -268,7 +332,7 @@ pub(crate) fn generate(
                     // Name what cannot be translated: a parameter without a claim, else the first
                     // expression that uses an operation with no program as written.
                     let untranslatable = |id: Option<crate::typed::Id>| {
-                        id.is_none_or(|id| structural::translate(&r.prog, id, &named).is_none())
+                        id.is_none_or(|id| structural::translate(&r.prog, id, named).is_none())
                     };
                     if let Some(b) = blocks.iter().find(|b| b.claim.is_none()) {
                         format!("`{}` has no claim (name one for every parameter, or none)", b.input.ident)
@@ -285,7 +349,7 @@ pub(crate) fn generate(
                         format!("({})'s left side has no program as written, or divides", claim.label)
                     }
                 }
-                Some(w) => match exact(&w, &named) {
+                Some(w) => match exact(&w, named) {
                     Err(k) => format!(
                         "output {k} of the program as written is not the derivative of ({})'s left side as written",
                         claim.label
@@ -310,18 +374,32 @@ pub(crate) fn generate(
             ),
         ));
     }
-    exact(&chosen, &named).map_err(|k| {
+    exact(&chosen, named).map_err(|k| {
         errs.at(ctx.func.sig.span(), format!("internal error: the generated program differs from output {k}"))
     })?;
-    let Candidate { slp, nests, written, .. } = chosen;
+    Ok(chosen)
+}
 
-    let all = bound::absolute_error_in_u(&slp);
-    let rounding = match &all {
+/// The doc comment: the value's, as for any kernel, then what the Jacobians are.
+#[allow(clippy::too_many_arguments)] // one call, each argument a different fact stated
+fn doc_lines(
+    ctx: &Context,
+    r: &Replay,
+    claim: &Claim,
+    sig: &Signature,
+    plan: &Plan,
+    setup: &Setup,
+    ops: crate::codegen::slp::OpCount,
+    all: &Option<Vec<f64>>,
+    written: bool,
+) -> Vec<String> {
+    let Setup { shape, blocks, value, value_out, .. } = setup;
+    let (shape, n) = (*shape, value.len());
+    let element = quote::ToTokens::to_token_stream(&sig.element).to_string();
+    let rounding = match all {
         Some(b) => Rounding::Box(b[..n].to_vec()),
         None => Rounding::Unbounded("the program's error is not bounded over [−1, 1]".to_string()),
     };
-    let (locals, bind) = signature::bindings(&sig.inputs, &named, None);
-    let body = emit::body(&slp, &locals, scalar, &Output::Nested(Nest::Tuple(nests)));
     let mut lines = docs::lines(&docs::DocFacts {
         derivation: ctx.derivation,
         claim,
@@ -329,7 +407,7 @@ pub(crate) fn generate(
         form: ctx.form,
         inputs: &sig.inputs,
         r,
-        output: &value_out,
+        output: value_out,
         ops,
         rounding: &rounding,
         written,
@@ -376,24 +454,14 @@ pub(crate) fn generate(
         };
         extra.push(format!(" `{name}`: `{}`, {layout}.", type_text(&b.dims).replace('T', &element)));
     }
-    if let Some(b) = &all {
+    if let Some(b) = all {
         let worst = b[n..].iter().copied().fold(0.0f64, f64::max);
         extra.push(format!(
             " Rounding of the Jacobians (same model and domain as the value's): every entry within {worst} u."
         ));
     }
     lines.extend(extra);
-    let item = super::function_item(ctx.func, &lines, ctx.track.clone(), quote!(#(#bind)* #body));
-    Ok(Kernel {
-        name: ctx.func.sig.ident.to_string(),
-        item,
-        ops,
-        form: ctx.form,
-        claim: claim.label.clone(),
-        derivation: ctx.derivation.to_string(),
-        hypotheses: plan.hypotheses.clone(),
-        error_bounds: all,
-    })
+    lines
 }
 
 /// The value's outputs `0..n` arranged as its own output kind says.
