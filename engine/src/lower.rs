@@ -11,7 +11,7 @@ use rustc_hash::FxHashMap as HashMap;
 use crate::algebra::{Rational, Var};
 use crate::diag::{Diagnostic, Span};
 use crate::limits::Limits;
-use crate::syntax::ast::{BinOp, Expr, ExprKind};
+use crate::syntax::ast::{BinOp, Expr, ExprKind, Order};
 use crate::typed::{Id, Op, Program};
 use crate::value::Shape;
 
@@ -48,7 +48,12 @@ pub const FUNCTIONS: &[(&str, usize, &str)] = &[
     ("outer", 2, "the outer product a bᵀ of two vectors"),
     ("trace", 1, "the trace of a matrix"),
     ("det", 1, "the determinant of a 3×3 matrix"),
-    ("col", 1, "the 4-vector (q0, q1, q2, q3) of a quaternion, scalar first"),
+    (
+        "col",
+        1,
+        "the 4-vector of a quaternion, in the file's order: (q0, q1, q2, q3) scalar first, (q1, q2, q3, q0) scalar last",
+    ),
+    ("quat", 1, "the quaternion of a 4-vector read in the file's order (the inverse of col)"),
     ("jacobian", 2, "the Jacobian ∂f/∂q of f by the entries of a vector or quaternion q"),
 ];
 
@@ -69,6 +74,8 @@ pub struct Env {
     pub names: HashMap<String, Binding>,
     /// What `⊗` means here (the file's `convention` statement), if the file says.
     pub convention: Option<crate::syntax::ast::Convention>,
+    /// The order of a quaternion's 4-vector form (`col`, `quat`): the file's, else scalar first.
+    pub order: crate::syntax::ast::Order,
     /// The angles of the file (symbols used in cos, sin, tan) and their atoms.
     pub angles: HashMap<String, trig::Angle>,
     /// The file's functions (`let R(q) = …`); `None` for one whose definition has errors (its
@@ -608,7 +615,26 @@ impl<'a> Lowering<'a> {
             }
             ("trace", [Matrix(r, c)]) if r == c => Some((Op::Trace(ids[0]), Scalar)),
             ("det", [Shape::MAT3]) => Some((Op::Det(ids[0]), Scalar)),
-            ("col", [Quaternion]) => Some((Op::Column(ids[0]), Vector(4))),
+            ("col", [Quaternion]) if self.env.order == Order::ScalarFirst => {
+                Some((Op::Column(ids[0]), Vector(4)))
+            }
+            // Scalar last: (q1, q2, q3, q0).
+            ("col", [Quaternion]) => {
+                let entries = [1, 2, 3, 0].map(|k| self.node(Op::Component(ids[0], k), Scalar, args[0].span));
+                Some((Op::MakeVec(entries.to_vec()), Vector(4)))
+            }
+            // The inverse of col: the scalar is entry 0 (scalar first) or 3 (scalar last).
+            ("quat", [Vector(4)]) => {
+                let (s, v) = match self.env.order {
+                    Order::ScalarFirst => (0, [1, 2, 3]),
+                    Order::ScalarLast => (3, [0, 1, 2]),
+                };
+                let at = args[0].span;
+                let s = self.node(Op::Component(ids[0], s), Scalar, at);
+                let v = v.map(|k| self.node(Op::Component(ids[0], k), Scalar, at));
+                let v = self.node(Op::MakeVec(v.to_vec()), Shape::VEC3, at);
+                Some((Op::MakeQuat(s, v), Quaternion))
+            }
             _ => None,
         };
         match result {

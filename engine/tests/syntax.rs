@@ -112,7 +112,13 @@ fn sx_stmt(s: &Stmt) -> String {
             let ps: Vec<String> = params.iter().map(sx_pattern).collect();
             format!("(fn {} ({}) {})", name.name, ps.join(" "), sx(body))
         }
-        StmtKind::Convention(c) => format!("(convention {c:?})"),
+        StmtKind::Convention(c) => {
+            let words: Vec<String> = [c.product.map(|p| format!("{p:?}")), c.order.map(|o| format!("{o:?}"))]
+                .into_iter()
+                .flatten()
+                .collect();
+            format!("(convention {})", words.join(" "))
+        }
         StmtKind::Erratum(e) => {
             let printed = e.printed.as_ref().map_or("none".to_string(), sx_stmt);
             format!("(erratum (printed {printed}) (reading {}) {:?})", sx_stmt(&e.reading), e.reason)
@@ -1243,6 +1249,20 @@ fn other_ways_text_was_read_differently() {
     // `⊗` is an operator of the ∘ level; `convention` a statement of its own.
     check("a = p ⊗ q ∘ r + s", "(claim a (add (compose (otimes p q) r) s))");
     check("convention jpl\nconvention Hamilton", "(convention Jpl)\n(convention Hamilton)");
+    // An order after the product, or alone; `scalar-last` lexes as `scalar`, `-`, `last`.
+    check(
+        "convention jpl scalar-last\nconvention Hamilton scalar first\nconvention scalar-last",
+        "(convention Jpl ScalarLast)\n(convention Hamilton ScalarFirst)\n(convention ScalarLast)",
+    );
+    // A bad word is located and the message lists what is accepted.
+    check_err("convention jpl scalar-middle", "expected `scalar-first` or `scalar-last`", "1:23");
+    check_err("convention scalar", "expected `scalar-first` or `scalar-last`", "1:18");
+    check_err(
+        "convention passive",
+        "`hamilton` or `jpl` (the product) or `scalar-first` or `scalar-last`",
+        "1:12",
+    );
+    check_err("convention scalar-last jpl", "the end of the statement", "1:24");
     check_err("a = a / 2b", "a product side by side after `/`", "1:9");
     check_err("a = a / -b c", "a product side by side after `/`", "1:9");
     check(

@@ -204,3 +204,192 @@ fn every_sign_and_transpose_of_the_sola_block_matrices_matters() {
     }
     assert!(mutants >= 6, "{mutants} mutants");
 }
+
+// ---- the order of a quaternion's 4-vector (`convention … scalar-last`, `col`, `quat`) --------
+
+/// The worst verdict of `label` in `r`, with no disagreement between the engine and the
+/// re-checker (an `internal` error) and the re-checker's certificate on every link.
+fn certified<'r>(r: &'r Replay, label: &str) -> &'r Verdict {
+    assert!(r.diagnostics.iter().all(|d| d.code != "internal"), "{:#?}", r.diagnostics);
+    let item = r.item(label).unwrap_or_else(|| panic!("no ({label}): {:#?}", r.diagnostics));
+    for link in &item.links {
+        assert!(
+            !link.certificates.is_empty() && link.certificates.iter().all(Option::is_some),
+            "({label}) is not re-checked: {:?}",
+            link.verdict
+        );
+    }
+    verdict(r, label)
+}
+
+fn holds(r: &Replay, label: &str) {
+    let v = certified(r, label);
+    assert!(matches!(v, Verdict::Holds), "({label}) must hold: {v:?} {:#?}", r.diagnostics);
+}
+
+fn fails_certified(r: &Replay, label: &str) {
+    let v = certified(r, label);
+    assert!(matches!(v, Verdict::Fails(_)), "({label}) must fail: {v:?}");
+}
+
+/// Where the first error `code` is, as `line:column`.
+fn error_at(r: &Replay, code: &str, needle: &str) -> String {
+    let d = r
+        .diagnostics
+        .iter()
+        .find(|d| d.is_error() && d.code == code && d.message.contains(needle))
+        .unwrap_or_else(|| panic!("no `{code}` error saying `{needle}`: {:#?}", r.diagnostics));
+    let (line, col) = d.span.line_col(&r.source);
+    format!("{line}:{col}")
+}
+
+const ABCD: &str = "symbols a b c d q0 q1 q2 q3\nlet q = (q0, ⟨q1 q2 q3⟩)\nlet v = ⟨a b c d⟩\n";
+
+#[test]
+fn col_and_quat_read_the_files_order() {
+    // Scalar first: stated, or by default.
+    for head in ["", "convention scalar-first\n", "convention hamilton scalar-first\n", "convention jpl\n"] {
+        let r = run(&format!(
+            "{head}{ABCD}(O.1) col(q) = ⟨q0 q1 q2 q3⟩\n(O.2) quat(v) = (a, ⟨b c d⟩)\n\
+             (O.3) col(q) = ⟨q1 q2 q3 q0⟩\n(O.4) quat(v) = (d, ⟨a b c⟩)\n(O.5) col(q)[1] = q0\n"
+        ));
+        holds(&r, "O.1");
+        holds(&r, "O.2");
+        fails_certified(&r, "O.3");
+        fails_certified(&r, "O.4");
+        holds(&r, "O.5");
+    }
+    // Scalar last, with or without a product, `-` or a space.
+    for head in [
+        "convention scalar-last\n",
+        "convention jpl scalar-last\n",
+        "convention Hamilton scalar last\n",
+        "convention JPL Scalar-Last\n",
+    ] {
+        let r = run(&format!(
+            "{head}{ABCD}(O.1) col(q) = ⟨q1 q2 q3 q0⟩\n(O.2) quat(v) = (d, ⟨a b c⟩)\n\
+             (O.3) col(q) = ⟨q0 q1 q2 q3⟩\n(O.4) quat(v) = (a, ⟨b c d⟩)\n(O.5) col(q)[4] = q0\n\
+             (O.6) scalar(quat(v)) = d\n(O.7) vec(quat(v)) = ⟨a b c⟩\n"
+        ));
+        holds(&r, "O.1");
+        holds(&r, "O.2");
+        fails_certified(&r, "O.3");
+        fails_certified(&r, "O.4");
+        holds(&r, "O.5");
+        holds(&r, "O.6");
+        holds(&r, "O.7");
+        // The tuple (s, 𝐯) is scalar first in every file.
+        assert_eq!(r.item("O.1").map(|i| i.has_errors), Some(false));
+    }
+}
+
+#[test]
+fn quat_and_col_are_inverse_in_both_orders() {
+    for head in ["", "convention scalar-first\n", "convention scalar-last\n", "convention jpl scalar-last\n"]
+    {
+        let r = run(&format!(
+            "{head}{ABCD}(R.1) quat(col(q)) = q\n(R.2) col(quat(v)) = v\n\
+             (R.3) quat(col(q) + v) = q + quat(v)\n(R.4) col(2 q) = 2 col(q)\n"
+        ));
+        for l in ["R.1", "R.2", "R.3", "R.4"] {
+            holds(&r, l);
+        }
+    }
+}
+
+#[test]
+fn the_order_is_not_ignored() {
+    // The same claims, true in one order, fail in the other.
+    let body = format!("{ABCD}(T.1) col(q) = ⟨q1 q2 q3 q0⟩\n(T.2) quat(⟨q1 q2 q3 q0⟩) = q\n");
+    let last = run(&format!("convention scalar-last\n{body}"));
+    holds(&last, "T.1");
+    holds(&last, "T.2");
+    let first = run(&format!("convention scalar-first\n{body}"));
+    fails_certified(&first, "T.1");
+    fails_certified(&first, "T.2");
+    let unstated = run(&body);
+    fails_certified(&unstated, "T.1");
+    fails_certified(&unstated, "T.2");
+}
+
+#[test]
+fn quat_takes_a_4_vector_and_col_a_quaternion() {
+    let r = run(&format!("convention scalar-last\n{ABCD}(E.1) quat(q) = q\n"));
+    assert_eq!(error_at(&r, "type", "`quat` is"), "5:7");
+    assert!(r.item("E.1").is_none_or(|i| i.links.iter().all(|l| !l.verdict.holds())));
+    let r = run(&format!("{ABCD}(E.2) quat(⟨a b c⟩) = q\n"));
+    assert_eq!(error_at(&r, "type", "`quat` is"), "4:7");
+    let r = run(&format!("{ABCD}let s = a\n(E.3) quat(s) = q\n"));
+    assert_eq!(error_at(&r, "type", "`quat` is"), "5:7");
+    let r = run(&format!("{ABCD}(E.4) quat(v, v) = q\n"));
+    assert_eq!(error_at(&r, "type", "takes 1 argument"), "4:7");
+    let r = run(&format!("{ABCD}(E.5) col(v) = v\n"));
+    assert_eq!(error_at(&r, "type", "`col` is"), "4:7");
+    // A quaternion is still not a 4-vector: the note points to col and quat.
+    let src = format!("{ABCD}(E.6) q + v = q\n");
+    refused(&src, "E.6", "type", "cannot add a quaternion and a 4-vector");
+    let r = run(&src);
+    assert!(
+        r.diagnostics.iter().any(|d| d.notes.iter().any(|n| n.contains("quat(v)"))),
+        "{:#?}",
+        r.diagnostics
+    );
+    // `quat` is a builtin: not a name to define.
+    assert!(!run(&format!("{ABCD}let quat = 1\n")).verified());
+}
+
+#[test]
+fn one_convention_statement_and_located_order_words() {
+    let twice = run(&format!("convention jpl\nconvention scalar-last\n{ABCD}(C.1) col(q) = ⟨q1 q2 q3 q0⟩\n"));
+    assert_eq!(error_at(&twice, "convention", "states its convention twice"), "2:1");
+    assert!(!twice.verified());
+    assert!(twice.item("C.1").is_none_or(|i| i.links.iter().all(|l| !l.verdict.holds())));
+    let same = run(&format!("convention scalar-last\nconvention scalar-last\n{ABCD}"));
+    assert_eq!(error_at(&same, "convention", "states its convention twice"), "2:1");
+    for (src, at) in [
+        ("convention jpl scalar-middle\n", "1:23"),
+        ("convention scalar\n", "1:18"),
+        ("convention jpl scalar first last\n", "1:29"),
+    ] {
+        let r = run(src);
+        let d = r.diagnostics.iter().find(|d| d.code == "syntax").unwrap_or_else(|| panic!("{src}"));
+        let (line, col) = d.span.line_col(&r.source);
+        assert_eq!(format!("{line}:{col}"), at, "{src}: {}", d.message);
+        assert!(
+            d.message.contains("scalar-last") || d.message.contains("end of the statement"),
+            "{}",
+            d.message
+        );
+    }
+    let r = run("convention upside-down\n");
+    assert_eq!(error_at(&r, "syntax", "`scalar-first` or `scalar-last` (the order)"), "1:12");
+}
+
+/// Trawny's matrix form of the JPL product on scalar-last 4-vectors: q ⊗ p = L(q) p̄ with
+/// L(q) = [q4 I − ⌊𝐪×⌋  𝐪; −𝐪ᵀ  q4]; read in the other order or with Hamilton's ⊗ it fails.
+#[test]
+fn the_jpl_product_reads_trawnys_left_matrix_scalar_last() {
+    let body = "symbols q1 q2 q3 q4 p1 p2 p3 p4\nlet q = quat(⟨q1 q2 q3 q4⟩)\nlet p = quat(⟨p1 p2 p3 p4⟩)\n\
+                let 𝐪 = ⟨q1 q2 q3⟩\nlet L = [(q4 I − skew(𝐪)) 𝐪; −𝐪ᵀ q4]\n\
+                (L.1) col(q ⊗ p) = L col(p)\n(L.2) L = [q4 q3 −q2 q1; −q3 q4 q1 q2; q2 −q1 q4 q3; −q1 −q2 −q3 q4]\n";
+    let jpl = run(&format!("convention jpl scalar-last\n{body}"));
+    holds(&jpl, "L.1");
+    holds(&jpl, "L.2");
+    fails_certified(&run(&format!("convention jpl scalar-first\n{body}")), "L.1");
+    fails_certified(&run(&format!("convention hamilton scalar-last\n{body}")), "L.1");
+    // The reports say which order is in force.
+    let text = versor_engine::report::text::render(&jpl, false);
+    assert!(text.contains("⊗ = JPL product, scalar last"), "{text}");
+    let json = versor_engine::report::json::report(&jpl);
+    let conv = json["items"].as_array().unwrap().iter().find(|i| i["kind"] == "convention").unwrap();
+    assert_eq!(conv["names"], "jpl");
+    assert_eq!(conv["order"], "scalar-last");
+    let only = versor_engine::report::json::report(&run("convention jpl\n"));
+    let conv = only["items"].as_array().unwrap().iter().find(|i| i["kind"] == "convention").unwrap();
+    assert_eq!((conv["names"].as_str(), conv["order"].as_str()), (Some("jpl"), Some("scalar-first")));
+    let order_only = run("convention scalar-last\n");
+    let text = versor_engine::report::text::render(&order_only, false);
+    assert!(text.contains("4-vectors scalar last"), "{text}");
+    let conv = versor_engine::report::json::report(&order_only)["items"][0].clone();
+    assert_eq!((conv["names"].is_null(), conv["order"].as_str()), (true, Some("scalar-last")));
+}

@@ -338,3 +338,38 @@ fn every_claim_with_functions_and_entries_rejects_its_mutants() {
     assert_eq!(t.caught + t.equivalent.len() + t.unviable, t.total);
     assert!(t.total > 0 && t.caught * 2 > t.total, "most mutants must be caught: {t:?}");
 }
+
+/// The file's `convention` statement is one token too: Trawny's file states the JPL product and
+/// the scalar-last order, and stating either otherwise makes claims fail (with a counterexample,
+/// re-checked), never silently hold.
+#[test]
+fn the_convention_statement_of_trawny_rejects_its_mutants() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../engine/derivations/conventions/trawny.versor");
+    let source = std::fs::read_to_string(&path).unwrap();
+    let stated = "convention jpl scalar-last\n";
+    assert!(source.contains(stated), "trawny.versor states `{stated}`");
+    assert!(replay("trawny.versor", &source, &Limits::default()).verified());
+    // Each mutant, and a claim that must then fail.
+    for (desc, to, fails) in [
+        ("scalar-last → scalar-first", "convention jpl scalar-first\n", "TR.0"),
+        ("the order dropped (scalar first by default)", "convention jpl\n", "TR.5b"),
+        ("jpl → hamilton", "convention hamilton scalar-last\n", "TR.2"),
+    ] {
+        let mutated = source.replacen(stated, to, 1);
+        let r = replay("trawny.versor", &mutated, &Limits::default());
+        assert!(!r.verified(), "{desc}: trawny.versor must stop verifying");
+        assert!(r.diagnostics.iter().all(|d| d.code != "internal"), "{desc}: {:#?}", r.diagnostics);
+        let item = r.item(fails).unwrap();
+        assert!(
+            item.links.iter().any(|l| matches!(l.verdict, Verdict::Fails(_))),
+            "{desc}: ({fails}) must fail with a counterexample"
+        );
+    }
+    // The product dropped: every ⊗ is a `convention` error, no verdict.
+    let r =
+        replay("trawny.versor", &source.replacen(stated, "convention scalar-last\n", 1), &Limits::default());
+    assert!(!r.verified());
+    assert!(r.diagnostics.iter().any(|d| d.code == "convention"), "{:#?}", r.diagnostics);
+    assert!(r.item("TR.2").is_some_and(|i| i.links.iter().all(|l| !l.verdict.holds())));
+}

@@ -249,5 +249,4 @@ fn plural(n: usize) -> &'static str {
 }
 
 /// How a quaternion becomes a 4-vector: explicitly, never by itself.
-pub const COL_NOTE: &str =
-    "a quaternion is not a 4-vector: write col(q) for the column (q0, q1, q2, q3), scalar first";
+pub const COL_NOTE: &str = "a quaternion is not a 4-vector: write col(q) for its column, (q0, q1, q2, q3) scalar first unless the file says `convention … scalar-last`, and quat(v) back";

@@ -19,7 +19,7 @@ pub use super::func::FnSite;
 use super::npoly::NPoly;
 pub use super::val::{Kind, Val};
 use super::val::{assemble, cross, det, dot, hamilton, jpl, matmul};
-use crate::syntax::ast::{BinOp, Convention, Expr, ExprKind};
+use crate::syntax::ast::{BinOp, Convention, Expr, ExprKind, Order};
 
 /// A value and the divisors it was computed with (each must be nonzero where it is meant).
 #[derive(Clone, Debug)]
@@ -39,6 +39,9 @@ pub trait Names {
     fn lookup(&self, name: &str) -> Result<Lookup, String>;
     /// What `⊗` means: the file's `convention` statement, if it has one.
     fn convention(&self) -> Option<Convention>;
+    /// The order of a quaternion's 4-vector (`col`, `quat`): the file's `convention` statement's,
+    /// else scalar first.
+    fn order(&self) -> Order;
     /// The finest denominator D of `name` if it is an angle (see [`super::trig`]).
     fn angle(&self, _name: &str) -> Option<num_bigint::BigInt> {
         None
@@ -133,6 +136,7 @@ const FUNCTIONS: &[(&str, usize)] = &[
     ("trace", 1),
     ("det", 1),
     ("col", 1),
+    ("quat", 1),
     // Parsed as a derivative, never called: listed so that the name stays reserved.
     ("jacobian", 2),
 ];
@@ -478,7 +482,15 @@ impl<'n> Eval<'n> {
                 a.with(Scalar, vec![(0..*r).fold(NPoly::zero(), |t, i| t.add(&a.num[i * r + i]))])
             }
             ("det", [Matrix(3, 3)]) => det(a),
-            ("col", [Quaternion]) => a.with(Vector(4), a.num.clone()),
+            // A quaternion's entries are (s, v1, v2, v3); its 4-vector puts s first or last.
+            ("col", [Quaternion]) => match self.names.order() {
+                Order::ScalarFirst => a.with(Vector(4), a.num.clone()),
+                Order::ScalarLast => a.with(Vector(4), [1, 2, 3, 0].map(|k| a.num[k].clone()).to_vec()),
+            },
+            ("quat", [Vector(4)]) => match self.names.order() {
+                Order::ScalarFirst => a.with(Quaternion, a.num.clone()),
+                Order::ScalarLast => a.with(Quaternion, [3, 0, 1, 2].map(|k| a.num[k].clone()).to_vec()),
+            },
             _ => return Err(format!("`{func}` does not take {kinds:?}")),
         })
     }

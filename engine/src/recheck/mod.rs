@@ -104,6 +104,8 @@ pub struct Context<'f> {
     labels: Vec<Option<String>>,
     symbols: rustc_hash::FxHashSet<String>,
     convention: Option<ast::Convention>,
+    /// The order of a quaternion's 4-vector (`col`, `quat`).
+    order: ast::Order,
     /// The angles (symbols used in cos, sin, tan) with their finest denominators, and their
     /// built-in hypotheses, in force everywhere.
     angles: HashMap<String, num_bigint::BigInt>,
@@ -257,7 +259,12 @@ impl<'f> Context<'f> {
             stmts,
             labels,
             symbols,
-            convention: convention.and_then(Result::ok),
+            // Stated or not, the order is scalar first unless the statement says `scalar-last`.
+            convention: convention.and_then(Result::ok).and_then(|c: ast::Conventions| c.product),
+            order: match convention.and_then(Result::ok).and_then(|c| c.order) {
+                Some(ast::Order::ScalarLast) => ast::Order::ScalarLast,
+                _ => ast::Order::ScalarFirst,
+            },
             angles,
             angle_hyps,
             defs,
@@ -577,6 +584,10 @@ impl<'f> Context<'f> {
 impl Names for Context<'_> {
     fn convention(&self) -> Option<ast::Convention> {
         self.convention
+    }
+
+    fn order(&self) -> ast::Order {
+        self.order
     }
 
     fn angle(&self, name: &str) -> Option<num_bigint::BigInt> {

@@ -68,8 +68,8 @@ pub enum ItemKind {
     Definition(Vec<String>),
     Hypothesis,
     Claim,
-    /// `convention …`: what `⊗` means in the file.
-    Convention(ast::Convention),
+    /// `convention …`: what `⊗` means in the file, and the order of a quaternion's 4-vector.
+    Convention(ast::Conventions),
 }
 
 /// One link `lhs = rhs` of a claim.

@@ -160,7 +160,7 @@ impl<'s> Replayer<'s> {
     /// The file's `convention` statement: one per file (a second is an error, and one that
     /// disagrees leaves `⊗` meaning nothing), in force everywhere in it.
     pub(super) fn convention(&mut self, file: &ast::File) {
-        let mut first: Option<(ast::Convention, Span)> = None;
+        let mut first: Option<(ast::Conventions, Span)> = None;
         let mut conflict = false;
         for stmt in all_stmts(file) {
             let ast::StmtKind::Convention(c) = stmt.kind else { continue };
@@ -177,7 +177,9 @@ impl<'s> Replayer<'s> {
                 }
             }
         }
-        self.env.convention = first.filter(|_| !conflict).map(|(c, _)| c);
+        let stated = first.filter(|_| !conflict).map(|(c, _)| c);
+        self.env.convention = stated.and_then(|c| c.product);
+        self.env.order = stated.map(|c| c.order()).unwrap_or_default();
     }
 
     /// Orders the definitions by what they use and lowers them, so that a definition may come

@@ -331,7 +331,7 @@ fn render_item(out: &mut String, r: &Replay, item: &Item, stmt: &Stmt, opts: &Op
             return;
         }
         ItemKind::Convention(c) => {
-            let _ = writeln!(out, "<p class=\"symbols\">Convention: {}.</p>", escape(c.describe()));
+            let _ = writeln!(out, "<p class=\"symbols\">Convention: {}.</p>", escape(&c.describe()));
             return;
         }
         _ => {}

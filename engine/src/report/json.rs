@@ -41,9 +41,10 @@ pub fn report(r: &Replay) -> Json {
             };
             let names = match &item.kind {
                 ItemKind::Symbols(n) | ItemKind::Definition(n) => json!(n),
-                ItemKind::Convention(c) => json!(c),
+                ItemKind::Convention(c) => json!(c.product),
                 _ => Json::Null,
             };
+
             let links: Vec<Json> = item
                 .links
                 .iter()
@@ -65,7 +66,7 @@ pub fn report(r: &Replay) -> Json {
                     })
                 })
                 .collect();
-            json!({
+            let mut out = json!({
                 "label": item.label,
                 "kind": kind,
                 "names": names,
@@ -81,7 +82,14 @@ pub fn report(r: &Replay) -> Json {
                     "confirmed": e.confirmed(),
                     "evidence": e.evidence.iter().map(|ev| evidence(r, ev)).collect::<Vec<_>>(),
                 })),
-            })
+            });
+            // A convention item also says the order of a quaternion's 4-vector (`col`, `quat`):
+            // the stated one, else the default `scalar-first`. Only there, so that every other
+            // item keeps its keys.
+            if let (ItemKind::Convention(c), Some(obj)) = (&item.kind, out.as_object_mut()) {
+                obj.insert("order".to_string(), json!(c.order()));
+            }
+            out
         })
         .collect();
     json!({

@@ -53,8 +53,9 @@ pub enum StmtKind {
     /// `let`), expanded at each application `R(p)` ([`ExprKind::Call`]). Inside the body a
     /// parameter's names mean the argument, hiding any symbol or definition of the same name.
     Function { name: Ident, params: Vec<Pattern>, body: Expr },
-    /// `convention hamilton` or `convention jpl`: what `⊗` means in this file.
-    Convention(Convention),
+    /// `convention hamilton`, `convention jpl scalar-last`, `convention scalar-last`, …: what `⊗`
+    /// means in this file, the order of a quaternion's 4-vector form, or both.
+    Convention(Conventions),
     /// An equation whose printed form is defective:
     ///
     /// ```text
@@ -90,6 +91,71 @@ impl Convention {
             Convention::Hamilton => "⊗ is Hamilton's product (q ⊗ p = q ∘ p)",
             Convention::Jpl => "⊗ is the JPL product (q ⊗ p = p ∘ q, the cross term negated)",
         }
+    }
+}
+
+/// The order of a quaternion written as a 4-vector. Texts disagree: Solà writes
+/// q = [qw qx qy qz]ᵀ (scalar first), Trawny and Roumeliotis q̄ = [q1 q2 q3 q4]ᵀ = [𝐪; q4] (scalar
+/// last). It governs `col(q)` (quaternion → 4-vector) and `quat(v)` (4-vector → quaternion) only:
+/// a quaternion `(s, 𝐯)` is written, and stored, scalar first in every file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Order {
+    #[default]
+    ScalarFirst,
+    ScalarLast,
+}
+
+impl Order {
+    /// How the statement spells it.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Order::ScalarFirst => "scalar-first",
+            Order::ScalarLast => "scalar-last",
+        }
+    }
+
+    /// How reports name it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Order::ScalarFirst => "a quaternion's 4-vector col(q) is (s, 𝐪), scalar first",
+            Order::ScalarLast => "a quaternion's 4-vector col(q) is (𝐪, s), scalar last",
+        }
+    }
+}
+
+/// A file's `convention` statement: the product `⊗` stands for and the order of the 4-vector
+/// form, each if stated (at least one is).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Conventions {
+    pub product: Option<Convention>,
+    pub order: Option<Order>,
+}
+
+impl Conventions {
+    /// The order in force: the stated one, else scalar first.
+    pub fn order(self) -> Order {
+        self.order.unwrap_or_default()
+    }
+
+    /// The text report's status column.
+    pub fn short(self) -> String {
+        let order = self.order.map(|o| if o == Order::ScalarLast { "scalar last" } else { "scalar first" });
+        match (self.product, order) {
+            (Some(p), Some(o)) => format!("{}, {o}", p.short()),
+            (Some(p), None) => p.short().to_string(),
+            (None, Some(o)) => format!("4-vectors {o}"),
+            (None, None) => String::new(),
+        }
+    }
+
+    /// How reports name it.
+    pub fn describe(self) -> String {
+        let parts: Vec<&str> = [self.product.map(Convention::describe), self.order.map(Order::describe)]
+            .into_iter()
+            .flatten()
+            .collect();
+        parts.join("; ")
     }
 }
 

@@ -22,7 +22,7 @@ pub(crate) use expr::SPACE_NOTE;
 mod split;
 mod stmt;
 
-use super::ast::{Convention, Erratum, File, Ident, Label, Pattern, Stmt, StmtKind};
+use super::ast::{Convention, Conventions, Erratum, File, Ident, Label, Order, Pattern, Stmt, StmtKind};
 use super::lexer::{Kw, Tok, Token, lex};
 use crate::diag::{Diagnostic, Span};
 use crate::limits::Limits;

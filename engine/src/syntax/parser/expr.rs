@@ -49,6 +49,7 @@ const BUILTINS: &[&str] = &[
     "trace",
     "det",
     "col",
+    "quat",
     "jacobian",
 ];
 

@@ -43,10 +43,12 @@ impl Parser<'_> {
         }
     }
 
-    /// `convention hamilton` or `convention jpl` (either case, `JPL`).
+    /// `convention PRODUCT [ORDER]` or `convention ORDER`: the product is `hamilton` or `jpl`
+    /// (either case, `JPL`), the order `scalar-first` or `scalar-last` (also `scalar first`,
+    /// `scalar last`; it lexes as the names `scalar`, `first`/`last`, with or without a `-`).
     pub(super) fn convention(&mut self) -> PResult<StmtKind> {
         let kw = self.bump();
-        let choice = match self.peek_kind() {
+        let product = match self.peek_kind() {
             Some(Tok::Name(n)) => match n.to_lowercase().as_str() {
                 "hamilton" => Some(Convention::Hamilton),
                 "jpl" => Some(Convention::Jpl),
@@ -54,19 +56,61 @@ impl Parser<'_> {
             },
             _ => None,
         };
-        let Some(choice) = choice else {
-            let d = syntax(self.here(), "expected `hamilton` or `jpl` after `convention`")
-                .with_label("the product `⊗` stands for")
-                .with_secondary(kw.span, "this statement says what `⊗` means")
+        if product.is_some() {
+            self.bump();
+        }
+        let order = self.order()?;
+        if product.is_none() && order.is_none() {
+            let d = syntax(
+                self.here(),
+                "expected `hamilton` or `jpl` (the product) or `scalar-first` or `scalar-last` (the order) \
+                 after `convention`",
+            )
+            .with_label("the product `⊗` stands for, or the order of a quaternion's 4-vector")
+            .with_secondary(kw.span, "this statement says what `⊗` means and how a quaternion is a 4-vector")
+            .with_note(
+                "`convention hamilton`: q ⊗ p is Hamilton's product q ∘ p (Solà); `convention jpl`: \
+                 q ⊗ p = p ∘ q, the JPL product (Trawny and Roumeliotis); then optionally \
+                 `scalar-first` (col(q) = (q0, q1, q2, q3), the default) or `scalar-last` \
+                 (col(q) = (q1, q2, q3, q0), Trawny's [𝐪; q4]), e.g. `convention jpl scalar-last`",
+            );
+            return Err(self.fail(d));
+        }
+        self.expect_end(
+            "the end of the statement (`convention` takes a product, `hamilton` or `jpl`, then an order, \
+             `scalar-first` or `scalar-last`)",
+        )?;
+        Ok(StmtKind::Convention(Conventions { product, order }))
+    }
+
+    /// `scalar-first`, `scalar-last` (or without the `-`), if the statement goes on with `scalar`.
+    fn order(&mut self) -> PResult<Option<Order>> {
+        match self.peek_kind() {
+            Some(Tok::Name(n)) if n.eq_ignore_ascii_case("scalar") => {}
+            _ => return Ok(None),
+        }
+        let scalar = self.bump();
+        self.eat(&Tok::Minus);
+        let order = match self.peek_kind() {
+            Some(Tok::Name(n)) => match n.to_lowercase().as_str() {
+                "first" => Some(Order::ScalarFirst),
+                "last" => Some(Order::ScalarLast),
+                _ => None,
+            },
+            _ => None,
+        };
+        let Some(order) = order else {
+            let d = syntax(self.here(), "expected `scalar-first` or `scalar-last`")
+                .with_label("`first` or `last`")
+                .with_secondary(scalar.span, "the order of a quaternion's 4-vector")
                 .with_note(
-                    "`convention hamilton`: q ⊗ p is Hamilton's product q ∘ p (Solà); `convention jpl`: \
-                     q ⊗ p = p ∘ q, the JPL product (Trawny and Roumeliotis)",
+                    "`scalar-first`: col(q) = (q0, q1, q2, q3) (Solà's [qw qx qy qz]ᵀ); `scalar-last`: \
+                     col(q) = (q1, q2, q3, q0) (Trawny's [q1 q2 q3 q4]ᵀ = [𝐪; q4])",
                 );
             return Err(self.fail(d));
         };
         self.bump();
-        self.expect_end("the end of the statement (`convention` takes one word)")?;
-        Ok(StmtKind::Convention(choice))
+        Ok(Some(order))
     }
 
     /// `symbols a b c` (commas between the names are allowed too).
