@@ -1,6 +1,8 @@
 //! Characters that are not what they look like: control and invisible characters (never allowed
 //! in a derivation, see [`forbidden`]) and letters of other scripts that look like Latin letters
-//! ([`lookalike`], [`skeleton`]), so that what is checked is what a reader sees.
+//! ([`lookalike`], [`skeleton`]), so that what is checked is what a reader sees; and the
+//! letters, primes, sub- and superscripts and vulgar fractions the lexer reads in names and
+//! numbers ([`is_letter`], [`subscript_letter`], [`vulgar_fraction`]).
 
 /// Control, bidirectional and invisible characters with their Unicode names, for messages. Every
 /// character here is refused by the lexer, wherever it stands (also in comments, strings, prose
@@ -327,6 +329,107 @@ pub(crate) fn confusable(name: &str) -> Option<String> {
         c as u32,
         skeleton(name)
     ))
+}
+
+pub(crate) fn is_letter(c: char) -> bool {
+    // `ᵀ` is a modifier letter (so `is_alphabetic`), but here it is the transpose postfix.
+    // Bold Latin letters and the operator blocks the language uses are answered before the Unicode
+    // table, which the lexer would otherwise search for every `−`, `×`, `∘`, `•` and `⟨`
+    // (`is_letter_agrees_with_unicode` checks every char).
+    // (`char::is_alphabetic` answers ASCII itself without the table.)
+    match c as u32 {
+        0x1D400..=0x1D433 => true, // bold Latin letters (bold Greek has ∇ and ∂ among them)
+        0xB2 | 0xB3 | 0xB7 | 0xD7 | 0x2010..=0x2027 | 0x2200..=0x22FF | 0x27E8..=0x27E9 => false,
+        _ => c.is_alphabetic() && c != 'ᵀ',
+    }
+}
+
+/// Mathematical Bold letters (Latin and Greek), which name vectors.
+pub(crate) fn is_bold(c: char) -> bool {
+    matches!(c as u32, 0x1D400..=0x1D433 | 0x1D6A8..=0x1D6E1)
+}
+
+pub(crate) fn is_prime(c: char) -> bool {
+    c == '\'' || c == '′'
+}
+
+pub(crate) fn subscript_digit(c: char) -> Option<char> {
+    ('₀'..='₉').contains(&c).then(|| char::from(b'0' + (c as u32 - '₀' as u32) as u8))
+}
+
+/// The plain letter a subscript letter stands for (`ₓ` is `x`), as in Solà's `qₓ`.
+pub(crate) fn subscript_letter(c: char) -> Option<char> {
+    Some(match c {
+        'ₐ' => 'a',
+        'ₑ' => 'e',
+        'ₒ' => 'o',
+        'ₓ' => 'x',
+        'ₕ' => 'h',
+        'ₖ' => 'k',
+        'ₗ' => 'l',
+        'ₘ' => 'm',
+        'ₙ' => 'n',
+        'ₚ' => 'p',
+        'ₛ' => 's',
+        'ₜ' => 't',
+        'ᵢ' => 'i',
+        'ᵣ' => 'r',
+        'ᵤ' => 'u',
+        'ᵥ' => 'v',
+        'ⱼ' => 'j',
+        'ᵦ' => 'β',
+        'ᵧ' => 'γ',
+        'ᵨ' => 'ρ',
+        'ᵩ' => 'φ',
+        'ᵪ' => 'χ',
+        _ => return None,
+    })
+}
+
+/// A vulgar fraction character as numerator and denominator (`½` is 1/2).
+pub(crate) fn vulgar_fraction(c: char) -> Option<(u8, u8)> {
+    Some(match c {
+        '½' => (1, 2),
+        '⅓' => (1, 3),
+        '⅔' => (2, 3),
+        '¼' => (1, 4),
+        '¾' => (3, 4),
+        '⅕' => (1, 5),
+        '⅖' => (2, 5),
+        '⅗' => (3, 5),
+        '⅘' => (4, 5),
+        '⅙' => (1, 6),
+        '⅚' => (5, 6),
+        '⅐' => (1, 7),
+        '⅛' => (1, 8),
+        '⅜' => (3, 8),
+        '⅝' => (5, 8),
+        '⅞' => (7, 8),
+        '⅑' => (1, 9),
+        '⅒' => (1, 10),
+        _ => return None,
+    })
+}
+
+pub(crate) fn superscript_digit(c: char) -> Option<u8> {
+    Some(match c {
+        '⁰' => 0,
+        '¹' => 1,
+        '²' => 2,
+        '³' => 3,
+        '⁴'..='⁹' => (c as u32 - '⁴' as u32) as u8 + 4,
+        _ => return None,
+    })
+}
+
+/// Mathematical Bold for an ASCII letter (`**q**` spells `𝐪`).
+pub(crate) fn bold(c: char) -> char {
+    let code = if c.is_ascii_lowercase() {
+        0x1D41A + (c as u32 - 'a' as u32)
+    } else {
+        0x1D400 + (c as u32 - 'A' as u32)
+    };
+    char::from_u32(code).unwrap_or(c)
 }
 
 #[cfg(test)]

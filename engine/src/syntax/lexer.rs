@@ -13,112 +13,14 @@
 //! drop just the statement it is in (or, on a `printed` or prose line, discard it unseen, but for
 //! a `control` error, which is reported there too).
 
-use super::chars;
+use super::chars::{
+    self, bold, is_bold, is_letter, is_prime, subscript_digit, subscript_letter, superscript_digit,
+    vulgar_fraction,
+};
 use crate::diag::{Diagnostic, Span};
 use crate::limits::Limits;
 
 pub(crate) use super::token::{Bracket, KEYWORD_NOTE, Kw, Tok, Token};
-
-pub(crate) fn is_letter(c: char) -> bool {
-    // `ᵀ` is a modifier letter (so `is_alphabetic`), but here it is the transpose postfix.
-    // Bold Latin letters and the operator blocks the language uses are answered before the Unicode
-    // table, which the lexer would otherwise search for every `−`, `×`, `∘`, `•` and `⟨`
-    // (`is_letter_agrees_with_unicode` checks every char).
-    // (`char::is_alphabetic` answers ASCII itself without the table.)
-    match c as u32 {
-        0x1D400..=0x1D433 => true, // bold Latin letters (bold Greek has ∇ and ∂ among them)
-        0xB2 | 0xB3 | 0xB7 | 0xD7 | 0x2010..=0x2027 | 0x2200..=0x22FF | 0x27E8..=0x27E9 => false,
-        _ => c.is_alphabetic() && c != 'ᵀ',
-    }
-}
-
-/// Mathematical Bold letters (Latin and Greek), which name vectors.
-fn is_bold(c: char) -> bool {
-    matches!(c as u32, 0x1D400..=0x1D433 | 0x1D6A8..=0x1D6E1)
-}
-
-fn is_prime(c: char) -> bool {
-    c == '\'' || c == '′'
-}
-
-fn subscript_digit(c: char) -> Option<char> {
-    ('₀'..='₉').contains(&c).then(|| char::from(b'0' + (c as u32 - '₀' as u32) as u8))
-}
-
-/// The plain letter a subscript letter stands for (`ₓ` is `x`), as in Solà's `qₓ`.
-pub(crate) fn subscript_letter(c: char) -> Option<char> {
-    Some(match c {
-        'ₐ' => 'a',
-        'ₑ' => 'e',
-        'ₒ' => 'o',
-        'ₓ' => 'x',
-        'ₕ' => 'h',
-        'ₖ' => 'k',
-        'ₗ' => 'l',
-        'ₘ' => 'm',
-        'ₙ' => 'n',
-        'ₚ' => 'p',
-        'ₛ' => 's',
-        'ₜ' => 't',
-        'ᵢ' => 'i',
-        'ᵣ' => 'r',
-        'ᵤ' => 'u',
-        'ᵥ' => 'v',
-        'ⱼ' => 'j',
-        'ᵦ' => 'β',
-        'ᵧ' => 'γ',
-        'ᵨ' => 'ρ',
-        'ᵩ' => 'φ',
-        'ᵪ' => 'χ',
-        _ => return None,
-    })
-}
-
-/// A vulgar fraction character as numerator and denominator (`½` is 1/2).
-pub(crate) fn vulgar_fraction(c: char) -> Option<(u8, u8)> {
-    Some(match c {
-        '½' => (1, 2),
-        '⅓' => (1, 3),
-        '⅔' => (2, 3),
-        '¼' => (1, 4),
-        '¾' => (3, 4),
-        '⅕' => (1, 5),
-        '⅖' => (2, 5),
-        '⅗' => (3, 5),
-        '⅘' => (4, 5),
-        '⅙' => (1, 6),
-        '⅚' => (5, 6),
-        '⅐' => (1, 7),
-        '⅛' => (1, 8),
-        '⅜' => (3, 8),
-        '⅝' => (5, 8),
-        '⅞' => (7, 8),
-        '⅑' => (1, 9),
-        '⅒' => (1, 10),
-        _ => return None,
-    })
-}
-
-fn superscript_digit(c: char) -> Option<u8> {
-    Some(match c {
-        '⁰' => 0,
-        '¹' => 1,
-        '²' => 2,
-        '³' => 3,
-        '⁴'..='⁹' => (c as u32 - '⁴' as u32) as u8 + 4,
-        _ => return None,
-    })
-}
-
-/// Mathematical Bold for an ASCII letter (`**q**` spells `𝐪`).
-fn bold(c: char) -> char {
-    let code = if c.is_ascii_lowercase() {
-        0x1D41A + (c as u32 - 'a' as u32)
-    } else {
-        0x1D400 + (c as u32 - 'A' as u32)
-    };
-    char::from_u32(code).unwrap_or(c)
-}
 
 pub(crate) fn limit_diag(name: &str, span: Span, message: String) -> Diagnostic {
     Diagnostic::error("limit", span, message)
