@@ -13,9 +13,10 @@
 //! | [`rotate_unit`] | unit `q` only | `R v` (nalgebra's `UnitQuaternion * Vector3`) |
 //! | [`rotate`] | any `q` | vec(q ∘ (0, v) ∘ q̄) = \|q\|² · (rotated v) (glam's `mul_vec3`) |
 //!
-//! The macro expands the verified claim into polynomials before optimising, so the
-//! two-cross-product structure of `t = 2 (𝐪 × v)` is not what the generated code computes: the
-//! costs are in each function's documentation (`versor emit` prints the bodies).
+//! The macro keeps the cheaper of the claim's left side as written (the two-cross-product
+//! structure of `t = 2 (𝐪 × v)`, re-checked exactly against the verified entries) and its
+//! expansion; each function's documentation says which, with its cost (`versor emit` prints
+//! the bodies).
 
 use crate::Real;
 
