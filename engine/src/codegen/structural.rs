@@ -139,156 +139,7 @@ pub fn translate_all(prog: &Program, roots: &[Id], inputs: &[(Var, String)]) -> 
     ids.sort();
     let mut val: HashMap<Id, Vec<NodeId>> = HashMap::new();
     for id in ids {
-        let node = prog.node(id);
-        let g = |x: &Id| val.get(x).cloned();
-        let e: Vec<NodeId> = match &node.op {
-            Op::Const(c) => vec![b.slp.constant(c.clone())],
-            Op::Sym(v) => vec![b.slp.input(*index.get(v)?)],
-            Op::Unit(axis) => (0..4).map(|k| b.c(i64::from(k == *axis))).collect(),
-            Op::Identity(n) => {
-                let n = *n as usize;
-                (0..n * n).map(|k| b.c(i64::from(k % (n + 1) == 0))).collect()
-            }
-            Op::Add(x, y) => g(x)?.into_iter().zip(g(y)?).map(|(p, q)| b.add(p, q)).collect(),
-            Op::Sub(x, y) => g(x)?.into_iter().zip(g(y)?).map(|(p, q)| b.sub(p, q)).collect(),
-            Op::Neg(x) => g(x)?.into_iter().map(|p| b.neg(p)).collect(),
-            Op::Scale(s, x) => {
-                let s = g(s)?[0];
-                g(x)?.into_iter().map(|p| b.mul(s, p)).collect()
-            }
-            Op::Hamilton(x, y) => {
-                let (p, q) = (g(x)?, g(y)?);
-                let m = |b: &mut Builder, i: usize, j: usize| b.mul(p[i], q[j]);
-                let (a00, a11, a22, a33) =
-                    (m(&mut b, 0, 0), m(&mut b, 1, 1), m(&mut b, 2, 2), m(&mut b, 3, 3));
-                let s = b.sum(&[a00]);
-                let s = b.sub(s, a11);
-                let s = b.sub(s, a22);
-                let w = b.sub(s, a33);
-                let mut out = vec![w];
-                // (i, j, k, l): p0 q_i + p_i q0 + p_j q_k − p_k q_j for the vector part.
-                for (i, j, k) in [(1, 2, 3), (2, 3, 1), (3, 1, 2)] {
-                    let t1 = m(&mut b, 0, i);
-                    let t2 = m(&mut b, i, 0);
-                    let t3 = m(&mut b, j, k);
-                    let t4 = m(&mut b, k, j);
-                    let s = b.add(t1, t2);
-                    let s = b.add(s, t3);
-                    out.push(b.sub(s, t4));
-                }
-                out
-            }
-            Op::Dot(x, y) => {
-                let (p, q) = (g(x)?, g(y)?);
-                let t: Vec<NodeId> = (0..p.len()).map(|k| b.mul(p[k], q[k])).collect();
-                vec![b.sum(&t)]
-            }
-            Op::Cross(x, y) => {
-                let (p, q) = (g(x)?, g(y)?);
-                [(1, 2), (2, 0), (0, 1)]
-                    .into_iter()
-                    .map(|(i, j)| {
-                        let l = b.mul(p[i], q[j]);
-                        let r = b.mul(p[j], q[i]);
-                        b.sub(l, r)
-                    })
-                    .collect()
-            }
-            Op::MatMul(x, y) => {
-                let dims = |s: Shape| s.dims().unwrap_or((1, 1));
-                let ((ar, ac), (_, bc)) = (dims(prog.shape(*x)), dims(prog.shape(*y)));
-                let (p, q) = (g(x)?, g(y)?);
-                let mut out = Vec::with_capacity(ar * bc);
-                for r in 0..ar {
-                    for c in 0..bc {
-                        let t: Vec<NodeId> = (0..ac).map(|k| b.mul(p[r * ac + k], q[k * bc + c])).collect();
-                        out.push(b.sum(&t));
-                    }
-                }
-                out
-            }
-            Op::Conj(x) => {
-                let p = g(x)?;
-                let mut out = vec![p[0]];
-                out.extend(p[1..].iter().map(|&e| b.neg(e)));
-                out
-            }
-            Op::VecPart(x) => g(x)?[1..].to_vec(),
-            Op::ScalarPart(x) => vec![g(x)?[0]],
-            Op::Component(x, k) => vec![g(x)?[*k as usize]],
-            Op::MakeQuat(s, v) => {
-                let mut out = g(s)?;
-                out.extend(g(v)?);
-                out
-            }
-            Op::MakeVec(xs) | Op::MakeMat(xs) => {
-                xs.iter().map(|x| g(x).map(|v| v[0])).collect::<Option<_>>()?
-            }
-            Op::Column(x) => g(x)?,
-            Op::Transpose(x) => {
-                let p = g(x)?;
-                match prog.shape(*x) {
-                    Shape::Matrix(r, c) => {
-                        let (r, c) = (r as usize, c as usize);
-                        (0..r * c).map(|k| p[(k % r) * c + k / r]).collect()
-                    }
-                    _ => p,
-                }
-            }
-            Op::Skew(x) => {
-                let p = g(x)?;
-                let z = b.c(0);
-                let (nx, ny, nz) = (b.neg(p[0]), b.neg(p[1]), b.neg(p[2]));
-                vec![z, nz, p[1], p[2], z, nx, ny, p[0], z]
-            }
-            Op::Norm2(x) => {
-                let p = g(x)?;
-                let t: Vec<NodeId> = p.iter().map(|&e| b.mul(e, e)).collect();
-                vec![b.sum(&t)]
-            }
-            Op::Trace(x) => {
-                let p = g(x)?;
-                let n = prog.shape(*x).dims().map_or(1, |d| d.0);
-                let diagonal: Vec<NodeId> = (0..n).map(|i| p[i * (n + 1)]).collect();
-                vec![b.sum(&diagonal)]
-            }
-            Op::Pow(x, e) => {
-                if prog.shape(*x) != Shape::Scalar || *e == 0 {
-                    return None;
-                }
-                let p = g(x)?[0];
-                let mut acc = p;
-                for _ in 1..*e {
-                    acc = b.mul(acc, p);
-                }
-                vec![acc]
-            }
-            Op::Block(rows) => {
-                // Each block's entries go to its place, row-major (as `typed::block` lays them).
-                let (_, cols) = node.shape.dims()?;
-                let mut out: Vec<Option<NodeId>> = vec![None; node.shape.len()];
-                let mut top = 0;
-                for row in rows {
-                    let (mut left, mut height) = (0, 1);
-                    for part in row {
-                        let (h, w) = prog.shape(*part).dims()?;
-                        let vals = g(part)?;
-                        for i in 0..h {
-                            for j in 0..w {
-                                *out.get_mut((top + i) * cols + left + j)? = Some(vals[i * w + j]);
-                            }
-                        }
-                        left += w;
-                        height = h;
-                    }
-                    top += height;
-                }
-                out.into_iter().collect::<Option<Vec<_>>>()?
-            }
-            Op::Div(..) | Op::Inverse(_) | Op::Det(_) | Op::LinearMap { .. } | Op::Derive(..) => {
-                return None;
-            }
-        };
+        let e = node(&mut b, prog, id, &index, &val)?;
         val.insert(id, e);
     }
     let mut slp = b.slp;
@@ -296,6 +147,174 @@ pub fn translate_all(prog: &Program, roots: &[Id], inputs: &[(Var, String)]) -> 
         slp.outputs.extend(val.get(root)?.iter().copied());
     }
     Some(slp)
+}
+
+/// The program's entries of node `id`, its children's already in `val`; `None` for an operation
+/// with no program as written.
+fn node(
+    b: &mut Builder,
+    prog: &Program,
+    id: Id,
+    index: &HashMap<Var, usize>,
+    val: &HashMap<Id, Vec<NodeId>>,
+) -> Option<Vec<NodeId>> {
+    let node = prog.node(id);
+    let g = |x: &Id| val.get(x).cloned();
+    Some(match &node.op {
+        Op::Const(c) => vec![b.slp.constant(c.clone())],
+        Op::Sym(v) => vec![b.slp.input(*index.get(v)?)],
+        Op::Unit(axis) => (0..4).map(|k| b.c(i64::from(k == *axis))).collect(),
+        Op::Identity(n) => {
+            let n = *n as usize;
+            (0..n * n).map(|k| b.c(i64::from(k % (n + 1) == 0))).collect()
+        }
+        Op::Add(x, y) => g(x)?.into_iter().zip(g(y)?).map(|(p, q)| b.add(p, q)).collect(),
+        Op::Sub(x, y) => g(x)?.into_iter().zip(g(y)?).map(|(p, q)| b.sub(p, q)).collect(),
+        Op::Neg(x) => g(x)?.into_iter().map(|p| b.neg(p)).collect(),
+        Op::Scale(s, x) => {
+            let s = g(s)?[0];
+            g(x)?.into_iter().map(|p| b.mul(s, p)).collect()
+        }
+        Op::Hamilton(x, y) => hamilton(b, &g(x)?, &g(y)?),
+        Op::Dot(x, y) => {
+            let (p, q) = (g(x)?, g(y)?);
+            let t: Vec<NodeId> = (0..p.len()).map(|k| b.mul(p[k], q[k])).collect();
+            vec![b.sum(&t)]
+        }
+        Op::Cross(x, y) => {
+            let (p, q) = (g(x)?, g(y)?);
+            [(1, 2), (2, 0), (0, 1)]
+                .into_iter()
+                .map(|(i, j)| {
+                    let l = b.mul(p[i], q[j]);
+                    let r = b.mul(p[j], q[i]);
+                    b.sub(l, r)
+                })
+                .collect()
+        }
+        Op::MatMul(x, y) => {
+            let dims = |s: Shape| s.dims().unwrap_or((1, 1));
+            let ((ar, ac), (_, bc)) = (dims(prog.shape(*x)), dims(prog.shape(*y)));
+            let (p, q) = (g(x)?, g(y)?);
+            let mut out = Vec::with_capacity(ar * bc);
+            for r in 0..ar {
+                for c in 0..bc {
+                    let t: Vec<NodeId> = (0..ac).map(|k| b.mul(p[r * ac + k], q[k * bc + c])).collect();
+                    out.push(b.sum(&t));
+                }
+            }
+            out
+        }
+        Op::Conj(x) => {
+            let p = g(x)?;
+            let mut out = vec![p[0]];
+            out.extend(p[1..].iter().map(|&e| b.neg(e)));
+            out
+        }
+        Op::VecPart(x) => g(x)?[1..].to_vec(),
+        Op::ScalarPart(x) => vec![g(x)?[0]],
+        Op::Component(x, k) => vec![g(x)?[*k as usize]],
+        Op::MakeQuat(s, v) => {
+            let mut out = g(s)?;
+            out.extend(g(v)?);
+            out
+        }
+        Op::MakeVec(xs) | Op::MakeMat(xs) => xs.iter().map(|x| g(x).map(|v| v[0])).collect::<Option<_>>()?,
+        Op::Column(x) => g(x)?,
+        Op::Transpose(x) => {
+            let p = g(x)?;
+            match prog.shape(*x) {
+                Shape::Matrix(r, c) => {
+                    let (r, c) = (r as usize, c as usize);
+                    (0..r * c).map(|k| p[(k % r) * c + k / r]).collect()
+                }
+                _ => p,
+            }
+        }
+        Op::Skew(x) => {
+            let p = g(x)?;
+            let z = b.c(0);
+            let (nx, ny, nz) = (b.neg(p[0]), b.neg(p[1]), b.neg(p[2]));
+            vec![z, nz, p[1], p[2], z, nx, ny, p[0], z]
+        }
+        Op::Norm2(x) => {
+            let p = g(x)?;
+            let t: Vec<NodeId> = p.iter().map(|&e| b.mul(e, e)).collect();
+            vec![b.sum(&t)]
+        }
+        Op::Trace(x) => {
+            let p = g(x)?;
+            let n = prog.shape(*x).dims().map_or(1, |d| d.0);
+            let diagonal: Vec<NodeId> = (0..n).map(|i| p[i * (n + 1)]).collect();
+            vec![b.sum(&diagonal)]
+        }
+        Op::Pow(x, e) => {
+            if prog.shape(*x) != Shape::Scalar || *e == 0 {
+                return None;
+            }
+            let p = g(x)?[0];
+            let mut acc = p;
+            for _ in 1..*e {
+                acc = b.mul(acc, p);
+            }
+            vec![acc]
+        }
+        Op::Block(rows) => block(prog, node.shape, rows, val)?,
+        Op::Div(..) | Op::Inverse(_) | Op::Det(_) | Op::LinearMap { .. } | Op::Derive(..) => {
+            return None;
+        }
+    })
+}
+
+/// The Hamilton product of two quaternions' entries.
+fn hamilton(b: &mut Builder, p: &[NodeId], q: &[NodeId]) -> Vec<NodeId> {
+    let m = |b: &mut Builder, i: usize, j: usize| b.mul(p[i], q[j]);
+    let (a00, a11, a22, a33) = (m(b, 0, 0), m(b, 1, 1), m(b, 2, 2), m(b, 3, 3));
+    let s = b.sum(&[a00]);
+    let s = b.sub(s, a11);
+    let s = b.sub(s, a22);
+    let w = b.sub(s, a33);
+    let mut out = vec![w];
+    // (i, j, k, l): p0 q_i + p_i q0 + p_j q_k − p_k q_j for the vector part.
+    for (i, j, k) in [(1, 2, 3), (2, 3, 1), (3, 1, 2)] {
+        let t1 = m(b, 0, i);
+        let t2 = m(b, i, 0);
+        let t3 = m(b, j, k);
+        let t4 = m(b, k, j);
+        let s = b.add(t1, t2);
+        let s = b.add(s, t3);
+        out.push(b.sub(s, t4));
+    }
+    out
+}
+
+/// A block matrix of `shape` from its blocks' entries.
+fn block(
+    prog: &Program,
+    shape: Shape,
+    rows: &[Vec<Id>],
+    val: &HashMap<Id, Vec<NodeId>>,
+) -> Option<Vec<NodeId>> {
+    // Each block's entries go to its place, row-major (as `typed::block` lays them).
+    let (_, cols) = shape.dims()?;
+    let mut out: Vec<Option<NodeId>> = vec![None; shape.len()];
+    let mut top = 0;
+    for row in rows {
+        let (mut left, mut height) = (0, 1);
+        for part in row {
+            let (h, w) = prog.shape(*part).dims()?;
+            let vals = val.get(part)?;
+            for i in 0..h {
+                for j in 0..w {
+                    *out.get_mut((top + i) * cols + left + j)? = Some(vals[i * w + j]);
+                }
+            }
+            left += w;
+            height = h;
+        }
+        top += height;
+    }
+    out.into_iter().collect::<Option<Vec<_>>>()
 }
 
 fn children(op: &Op, out: &mut Vec<Id>) {
