@@ -364,41 +364,8 @@ impl<'a> Lowering<'a> {
     ) -> L {
         use Shape::*;
         let (ls, rs) = (self.shape(l), self.shape(r));
-        let sym = op.symbol();
         match op {
-            BinOp::Add | BinOp::Sub => {
-                // A scalar added to a quaternion is the real quaternion (s, 0), as in (A.3).
-                if matches!((ls, rs), (Scalar, Quaternion) | (Quaternion, Scalar)) {
-                    let (l, r) = promote::sides(self.prog, (l, le.span), (r, re.span));
-                    let op = if op == BinOp::Add { Op::Add(l, r) } else { Op::Sub(l, r) };
-                    return Some(self.node(op, Quaternion, span));
-                }
-                if ls != rs {
-                    let mut d = Diagnostic::error(
-                        "type",
-                        op_span,
-                        format!(
-                            "cannot {} {} and {}",
-                            if op == BinOp::Add { "add" } else { "subtract" },
-                            ls.article(),
-                            rs.article()
-                        ),
-                    )
-                    .with_label(format!("{ls} {sym} {rs}"))
-                    .with_secondary(le.span, self.describe(le, l))
-                    .with_secondary(re.span, self.describe(re, r));
-                    if matches!((ls, rs), (Quaternion, Shape::VEC3) | (Shape::VEC3, Quaternion)) {
-                        d = d.with_note("write (0, v) for the pure quaternion of a vector v");
-                    }
-                    if matches!((ls, rs), (Quaternion, Vector(4)) | (Vector(4), Quaternion)) {
-                        d = d.with_note(shape::COL_NOTE);
-                    }
-                    self.diags.push(d);
-                    return None;
-                }
-                let op = if op == BinOp::Add { Op::Add(l, r) } else { Op::Sub(l, r) };
-                Some(self.node(op, ls, span))
-            }
+            BinOp::Add | BinOp::Sub => self.sum(op, op_span, span, (le, l), (re, r)),
             BinOp::Otimes if self.env.convention.is_none() => {
                 let d = Diagnostic::error(
                     "convention",
@@ -414,73 +381,7 @@ impl<'a> Lowering<'a> {
                 None
             }
             BinOp::Juxt | BinOp::Star | BinOp::Compose | BinOp::Otimes => {
-                let jpl =
-                    op == BinOp::Otimes && self.env.convention == Some(crate::syntax::ast::Convention::Jpl);
-                let product = match (ls, rs) {
-                    // `∘` and `⊗` expect quaternions: a scalar operand is the quaternion (s, 0).
-                    // The JPL product negates the cross term: q ⊗ p = p ∘ q.
-                    (Scalar | Quaternion, Scalar | Quaternion)
-                        if matches!(op, BinOp::Compose | BinOp::Otimes) =>
-                    {
-                        let l = promote::as_quaternion(self.prog, l, le.span);
-                        let r = promote::as_quaternion(self.prog, r, re.span);
-                        let (l, r) = if jpl { (r, l) } else { (l, r) };
-                        Some((Op::Hamilton(l, r), Quaternion))
-                    }
-                    (Quaternion, Quaternion) => Some((Op::Hamilton(l, r), Quaternion)),
-                    _ if matches!(op, BinOp::Compose | BinOp::Otimes) => None,
-                    (Scalar, s) => Some((Op::Scale(l, r), s)),
-                    (s, Scalar) => Some((Op::Scale(r, l), s)),
-                    (a, b) if a.is_array() && b.is_array() => {
-                        let ((ar, ac), (br, bc)) = (a.dims()?, b.dims()?);
-                        if ac == br {
-                            if !self.within_entries(
-                                (ar as u64).saturating_mul(bc as u64),
-                                span,
-                                "this product",
-                            ) {
-                                return None;
-                            }
-                            Some((Op::MatMul(l, r), Shape::of_dims(ar, bc)))
-                        } else {
-                            None
-                        }
-                    }
-                    _ => None,
-                };
-                if let Some((op, shape)) = product {
-                    return Some(self.node(op, shape, span));
-                }
-                let what = if op == BinOp::Juxt {
-                    "a product (juxtaposition)".to_string()
-                } else {
-                    format!("`{sym}`")
-                };
-                let mut d = Diagnostic::error(
-                    "type",
-                    if op == BinOp::Juxt { span } else { op_span },
-                    format!("{what} of {} and {} is not defined", ls.article(), rs.article()),
-                )
-                .with_label(format!("{ls} {} {rs}", if op == BinOp::Juxt { "·" } else { sym }))
-                .with_secondary(le.span, self.describe(le, l))
-                .with_secondary(re.span, self.describe(re, r));
-                d = match (op, ls, rs) {
-                    (BinOp::Compose, _, _) => d.with_note("∘ is the Hamilton product of two quaternions; write (0, v) for the pure quaternion of a vector v"),
-                    (BinOp::Otimes, _, _) => d.with_note("⊗ is the quaternion product of the file's convention; write (0, v) for the pure quaternion of a vector v"),
-                    (_, Vector(_), Vector(_)) => d.with_note("write • for the dot product or × for the cross product"),
-                    (_, Matrix(_, 4), Quaternion) | (_, Row(4), Quaternion) => d.with_note(shape::COL_NOTE),
-                    (_, Matrix(..), Quaternion) => d.with_note("a matrix acts on vectors: apply it to the vector part, (0, R vec(x))"),
-                    (_, a, b) if a.is_array() && b.is_array() => {
-                        let (a, b) = (a.dims().unwrap_or((1, 1)), b.dims().unwrap_or((1, 1)));
-                        d.with_note(format!(
-                            "a product of arrays needs the columns of the left ({}) to match the rows of the right ({})",
-                            a.1, b.0
-                        ))
-                    }
-                    _ => d,
-                };
-                self.diags.push(d);
-                None
+                self.product(op, op_span, span, (le, l), (re, r))
             }
             BinOp::Dot => {
                 if !matches!((ls, rs), (Vector(m), Vector(n)) if m == n) {
@@ -525,6 +426,116 @@ impl<'a> Lowering<'a> {
                 Some(self.node(Op::Div(l, r), ls, span))
             }
         }
+    }
+
+    /// `a + b`, `a − b`: of one shape, or a scalar and a quaternion (the scalar promoted).
+    fn sum(&mut self, op: BinOp, op_span: Span, span: Span, (le, l): (&Expr, Id), (re, r): (&Expr, Id)) -> L {
+        use Shape::*;
+        let (ls, rs) = (self.shape(l), self.shape(r));
+        let sym = op.symbol();
+        // A scalar added to a quaternion is the real quaternion (s, 0), as in (A.3).
+        if matches!((ls, rs), (Scalar, Quaternion) | (Quaternion, Scalar)) {
+            let (l, r) = promote::sides(self.prog, (l, le.span), (r, re.span));
+            let op = if op == BinOp::Add { Op::Add(l, r) } else { Op::Sub(l, r) };
+            return Some(self.node(op, Quaternion, span));
+        }
+        if ls != rs {
+            let mut d = Diagnostic::error(
+                "type",
+                op_span,
+                format!(
+                    "cannot {} {} and {}",
+                    if op == BinOp::Add { "add" } else { "subtract" },
+                    ls.article(),
+                    rs.article()
+                ),
+            )
+            .with_label(format!("{ls} {sym} {rs}"))
+            .with_secondary(le.span, self.describe(le, l))
+            .with_secondary(re.span, self.describe(re, r));
+            if matches!((ls, rs), (Quaternion, Shape::VEC3) | (Shape::VEC3, Quaternion)) {
+                d = d.with_note("write (0, v) for the pure quaternion of a vector v");
+            }
+            if matches!((ls, rs), (Quaternion, Vector(4)) | (Vector(4), Quaternion)) {
+                d = d.with_note(shape::COL_NOTE);
+            }
+            self.diags.push(d);
+            return None;
+        }
+        let op = if op == BinOp::Add { Op::Add(l, r) } else { Op::Sub(l, r) };
+        Some(self.node(op, ls, span))
+    }
+
+    /// Juxtaposition, `*`, `∘` and `⊗`: scalar multiples, Hamilton (or JPL) products, and products
+    /// of arrays whose sizes agree; anything else is an error that says what would be meant.
+    fn product(
+        &mut self,
+        op: BinOp,
+        op_span: Span,
+        span: Span,
+        (le, l): (&Expr, Id),
+        (re, r): (&Expr, Id),
+    ) -> L {
+        use Shape::*;
+        let (ls, rs) = (self.shape(l), self.shape(r));
+        let sym = op.symbol();
+        let jpl = op == BinOp::Otimes && self.env.convention == Some(crate::syntax::ast::Convention::Jpl);
+        let product = match (ls, rs) {
+            // `∘` and `⊗` expect quaternions: a scalar operand is the quaternion (s, 0).
+            // The JPL product negates the cross term: q ⊗ p = p ∘ q.
+            (Scalar | Quaternion, Scalar | Quaternion) if matches!(op, BinOp::Compose | BinOp::Otimes) => {
+                let l = promote::as_quaternion(self.prog, l, le.span);
+                let r = promote::as_quaternion(self.prog, r, re.span);
+                let (l, r) = if jpl { (r, l) } else { (l, r) };
+                Some((Op::Hamilton(l, r), Quaternion))
+            }
+            (Quaternion, Quaternion) => Some((Op::Hamilton(l, r), Quaternion)),
+            _ if matches!(op, BinOp::Compose | BinOp::Otimes) => None,
+            (Scalar, s) => Some((Op::Scale(l, r), s)),
+            (s, Scalar) => Some((Op::Scale(r, l), s)),
+            (a, b) if a.is_array() && b.is_array() => {
+                let ((ar, ac), (br, bc)) = (a.dims()?, b.dims()?);
+                if ac == br {
+                    if !self.within_entries((ar as u64).saturating_mul(bc as u64), span, "this product") {
+                        return None;
+                    }
+                    Some((Op::MatMul(l, r), Shape::of_dims(ar, bc)))
+                } else {
+                    None
+                }
+            }
+            _ => None,
+        };
+        if let Some((op, shape)) = product {
+            return Some(self.node(op, shape, span));
+        }
+        let what =
+            if op == BinOp::Juxt { "a product (juxtaposition)".to_string() } else { format!("`{sym}`") };
+        let mut d = Diagnostic::error(
+            "type",
+            if op == BinOp::Juxt { span } else { op_span },
+            format!("{what} of {} and {} is not defined", ls.article(), rs.article()),
+        )
+        .with_label(format!("{ls} {} {rs}", if op == BinOp::Juxt { "·" } else { sym }))
+        .with_secondary(le.span, self.describe(le, l))
+        .with_secondary(re.span, self.describe(re, r));
+        d = match (op, ls, rs) {
+            (BinOp::Compose, _, _) => d.with_note("∘ is the Hamilton product of two quaternions; write (0, v) for the pure quaternion of a vector v"),
+            (BinOp::Otimes, _, _) => d.with_note("⊗ is the quaternion product of the file's convention; write (0, v) for the pure quaternion of a vector v"),
+            (_, Vector(_), Vector(_)) => d.with_note("write • for the dot product or × for the cross product"),
+            (_, Matrix(_, 4), Quaternion) | (_, Row(4), Quaternion) => d.with_note(shape::COL_NOTE),
+            (_, Matrix(..), Quaternion) => d.with_note("a matrix acts on vectors: apply it to the vector part, (0, R vec(x))"),
+            (_, a, b) if a.is_array() && b.is_array() => {
+                let (a, b) = (a.dims().unwrap_or((1, 1)), b.dims().unwrap_or((1, 1)));
+                d.with_note(format!(
+                    "a product of arrays needs the columns of the left ({}) to match the rows of the right ({})",
+                    a.1, b.0
+                ))
+            }
+            _ => d,
+        };
+        self.diags.push(d);
+        None
     }
 
     fn tuple(&mut self, items: &[Expr], span: Span) -> L {
