@@ -322,9 +322,18 @@ fn program(ctx: &Context, r: &Replay, claim: &Claim, setup: &Setup) -> Result<Ca
         _ => None,
     };
     let named_claims = blocks.iter().any(|b| b.claim.is_some());
+    // Each candidate with the outcome of its exact re-check, computed once.
+    let as_written = as_written.map(|w| {
+        let checked = exact(&w, named);
+        (w, checked)
+    });
     let chosen = match as_written {
-        Some(w) if exact(&w, named).is_ok() => {
-            if w.slp.op_count().total() <= expanded.slp.op_count().total() { w } else { expanded }
+        Some((w, Ok(()))) => {
+            if w.slp.op_count().total() <= expanded.slp.op_count().total() {
+                w
+            } else {
+                expanded
+            }
         }
         w if named_claims => {
             let why = match w {
@@ -349,13 +358,11 @@ fn program(ctx: &Context, r: &Replay, claim: &Claim, setup: &Setup) -> Result<Ca
                         format!("({})'s left side has no program as written, or divides", claim.label)
                     }
                 }
-                Some(w) => match exact(&w, named) {
-                    Err(k) => format!(
-                        "output {k} of the program as written is not the derivative of ({})'s left side as written",
-                        claim.label
-                    ),
-                    Ok(()) => unreachable!(),
-                },
+                Some((_, checked)) => format!(
+                    "output {} of the program as written is not the derivative of ({})'s left side as written",
+                    checked.err().unwrap_or_default(),
+                    claim.label
+                ),
             };
             let at = ctx.wrt.iter().find_map(|(_, c)| c.as_ref()).map_or(ctx.key.span(), |c| c.span());
             return Err(errs.at(at, format!("the Jacobian claims cannot be computed as written: {why}")));
