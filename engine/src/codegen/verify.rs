@@ -15,10 +15,14 @@ pub fn program(slp: &Slp, inputs: &[(Var, String)], entries: &Value) -> Result<(
 
 /// Output `k` of the program must be `num[k] / den`; otherwise the first `k` that differs.
 pub fn outputs(slp: &Slp, inputs: &[(Var, String)], num: &[Poly], den: &Poly) -> Result<(), usize> {
+    outputs_of(slp, &values(slp, inputs), num, den)
+}
+
+/// [`outputs`] with the nodes' exact values ([`values`]) already computed.
+pub fn outputs_of(slp: &Slp, vals: &[(Poly, Poly)], num: &[Poly], den: &Poly) -> Result<(), usize> {
     if slp.outputs.len() != num.len() {
         return Err(slp.outputs.len().min(num.len()));
     }
-    let vals = values(slp, inputs);
     for (k, o) in slp.outputs.iter().enumerate() {
         let (n, d) = &vals[o.0 as usize];
         if n.mul(den) != num[k].mul(d) {
@@ -66,12 +70,13 @@ pub fn values(slp: &Slp, inputs: &[(Var, String)]) -> Vec<(Poly, Poly)> {
 /// and product rules over exact polynomials. This shares nothing with how the Jacobian entries
 /// were derived (the polynomials' own derivative) or built, so an error in either shows here.
 /// Programs that divide are refused (`Err(None)`); otherwise the first check that fails.
+/// `vals` are the nodes' exact values ([`values`]).
 pub fn derivatives(
     slp: &Slp,
     inputs: &[(Var, String)],
+    vals: &[(Poly, Poly)],
     checks: &[(usize, usize, Var)],
 ) -> Result<(), Option<usize>> {
-    let vals = values(slp, inputs);
     if vals.iter().any(|(_, d)| d != &Poly::one()) {
         return Err(None);
     }

@@ -327,12 +327,13 @@ fn program(ctx: &Context, r: &Replay, claim: &Claim, setup: &Setup) -> Result<Ca
         let checked = exact(&w, named);
         (w, checked)
     });
-    let chosen = match as_written {
+    // `checked`: the chosen program's exact re-checks have run already.
+    let (chosen, checked) = match as_written {
         Some((w, Ok(()))) => {
             if w.slp.op_count().total() <= expanded.slp.op_count().total() {
-                w
+                (w, true)
             } else {
-                expanded
+                (expanded, false)
             }
         }
         w if named_claims => {
@@ -367,7 +368,7 @@ fn program(ctx: &Context, r: &Replay, claim: &Claim, setup: &Setup) -> Result<Ca
             let at = ctx.wrt.iter().find_map(|(_, c)| c.as_ref()).map_or(ctx.key.span(), |c| c.span());
             return Err(errs.at(at, format!("the Jacobian claims cannot be computed as written: {why}")));
         }
-        _ => expanded,
+        _ => (expanded, false),
     };
     let ops = chosen.slp.op_count();
     if ops.total() > ctx.limits.max_kernel_ops {
@@ -381,9 +382,14 @@ fn program(ctx: &Context, r: &Replay, claim: &Claim, setup: &Setup) -> Result<Ca
             ),
         ));
     }
-    exact(&chosen, named).map_err(|k| {
-        errs.at(ctx.func.sig.span(), format!("internal error: the generated program differs from output {k}"))
-    })?;
+    if !checked {
+        exact(&chosen, named).map_err(|k| {
+            errs.at(
+                ctx.func.sig.span(),
+                format!("internal error: the generated program differs from output {k}"),
+            )
+        })?;
+    }
     Ok(chosen)
 }
 
@@ -495,8 +501,10 @@ fn shape_nest(shape: Shape, mut leaves: Vec<Nest>) -> Nest {
 /// The exact re-checks of a candidate: every output against its entry, and the Jacobians
 /// against forward differentiation of the program.
 fn exact(c: &Candidate, named: &[(Var, String)]) -> Result<(), String> {
-    verify::outputs(&c.slp, named, &c.entries, &Poly::one()).map_err(|k| format!("{k}"))?;
-    verify::derivatives(&c.slp, named, &c.checks)
+    // The program is evaluated exactly once, for both checks.
+    let vals = verify::values(&c.slp, named);
+    verify::outputs_of(&c.slp, &vals, &c.entries, &Poly::one()).map_err(|k| format!("{k}"))?;
+    verify::derivatives(&c.slp, named, &vals, &c.checks)
         .map_err(|k| format!("{k:?} (forward differentiation of the program disagrees with its Jacobian)"))
 }
 

@@ -59,23 +59,21 @@ impl Lowering<'_> {
         }
     }
 
-    /// Whether `d` means something here other than the derivative.
+    /// Whether `d` means something here other than the derivative. (No function body holds a
+    /// derivative, so no parameter can be named `d` here.)
     fn names_d(&self) -> bool {
-        self.scope.names.contains_key("d")
-            || self.env.names.contains_key("d")
-            || self.env.angles.contains_key("d")
+        self.env.names.contains_key("d") || self.env.angles.contains_key("d")
     }
 
     fn by(&mut self, wrt: &Expr) -> Option<By> {
         let span = wrt.span;
+        // The name for messages: as written when `wrt` is an expression (`jacobian(f, ⟨x y⟩)`).
         let name = match &wrt.kind {
-            ExprKind::Name(id) => id.name.as_str(),
-            _ => self.text(span),
+            ExprKind::Name(id) => id.name.clone(),
+            _ => self.text(span).to_string(),
         };
-        let name = name.to_string();
         let name = name.as_str();
-        let local = self.scope.names.get(name).copied();
-        if local.is_none() && matches!(wrt.kind, ExprKind::Name(_)) {
+        if matches!(wrt.kind, ExprKind::Name(_)) {
             if let Some(angle) = self.env.angles.get(name) {
                 // d/dθ = (1/D)(c ∂/∂s − s ∂/∂c) for c = cos(θ/D), s = sin(θ/D).
                 let inv = Rational::new(1, i64::from(angle.denom)).unwrap_or_else(Rational::one);
@@ -87,10 +85,9 @@ impl Lowering<'_> {
                 return Some(By::One(d));
             }
         }
-        let id = match (local, &wrt.kind) {
-            (Some(id), _) => id,
-            (None, ExprKind::Name(_)) => self.name(name, span)?,
-            (None, _) => self.expr(wrt)?,
+        let id = match &wrt.kind {
+            ExprKind::Name(_) => self.name(name, span)?,
+            _ => self.expr(wrt)?,
         };
         let not_symbols = |me: &mut Self, why: &str| -> Option<By> {
             let d = Diagnostic::error("type", span, format!("cannot differentiate by `{name}`: {why}"))

@@ -56,9 +56,7 @@ impl Eval<'_> {
             return Err("a derivative in a function body".into());
         }
         if notation == DiffNotation::Ascii
-            && (self.locals.contains_key("d")
-                || self.names.lookup("d").is_ok()
-                || self.names.angle("d").is_some())
+            && (self.names.lookup("d").is_ok() || self.names.angle("d").is_some())
         {
             return Err("`d(…)/d(…)` where `d` is a name of the file".into());
         }
@@ -68,7 +66,7 @@ impl Eval<'_> {
             ExprKind::Name(id) => Some(id.name.as_str()),
             _ => None,
         };
-        if let Some(name) = name.filter(|n| !self.locals.contains_key(*n)) {
+        if let Some(name) = name {
             if let Some(denom) = self.names.angle(name) {
                 let (c, s) = super::trig::atoms(name, &denom);
                 let inv = Q::from_big(BigRational::new(BigInt::from(1), denom));
@@ -80,12 +78,9 @@ impl Eval<'_> {
             }
         }
         let by_value = match name {
-            Some(name) => match self.locals.get(name) {
-                Some(v) => v.clone(),
-                None => match self.names.lookup(name)? {
-                    Lookup::Symbol => Val::scalar(NPoly::var(name)),
-                    Lookup::Value(ev) => ev.value.clone(),
-                },
+            Some(name) => match self.names.lookup(name)? {
+                Lookup::Symbol => Val::scalar(NPoly::var(name)),
+                Lookup::Value(ev) => ev.value.clone(),
             },
             None => self.expr(wrt)?,
         };

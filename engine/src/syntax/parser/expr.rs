@@ -517,7 +517,7 @@ impl Parser<'_> {
         let open = self.bump().span;
         let (args, span) = self.paren_list(open)?;
         if func.name == "jacobian" {
-            return self.jacobian(func, args, start.to(span));
+            return self.jacobian(args, start.to(span));
         }
         let depth = max_depth(&args);
         self.node(ExprKind::Call { func, args: unbox(args) }, start.to(span), depth)

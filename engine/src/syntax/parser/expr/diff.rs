@@ -104,7 +104,7 @@ impl Parser<'_> {
     }
 
     /// `jacobian(e, q)`: the call's arguments, already parsed.
-    pub(super) fn jacobian(&mut self, func: Ident, mut args: Vec<Node>, span: Span) -> PResult<Node> {
+    pub(super) fn jacobian(&mut self, mut args: Vec<Node>, span: Span) -> PResult<Node> {
         let [_, _] = args.as_slice() else {
             let d = syntax(span, format!("`jacobian` takes two arguments, not {}", args.len()))
                 .with_label("wrong number of arguments")
@@ -114,7 +114,6 @@ impl Parser<'_> {
         let wrt = args.pop().unwrap_or_else(|| unreachable!());
         let f = args.pop().unwrap_or_else(|| unreachable!());
         let depth = f.depth.max(wrt.depth);
-        let _ = func;
         self.node(ExprKind::Diff { expr: f.e, wrt: wrt.e, notation: DiffNotation::Jacobian }, span, depth)
     }
 
